@@ -142,7 +142,10 @@ Run run(const std::string& projection, const std::string& laplacian, Real dx,
   // Where the method imposes P = 0: on the top row (the paper's), or on the
   // first row of air ghosts, one spacing above it (air_ghost, E-13).
   const Real y_top = g.water[0].b1 * dx;
-  const Real y_s = y_top + (p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhost ? dx : 0.0);
+  const Real y_s = y_top + (p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhost ? dx
+                            : p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhostExtrapolated
+                                ? air_ghost_surface_distance(dx)
+                                : 0.0);
   Run out{projection, laplacian, dx, s.size(), 0, {}};
   Simulation sim(std::move(s), std::move(map), p, flow_box_m(g));
   const auto t0 = std::chrono::steady_clock::now();

@@ -76,8 +76,8 @@ Accel solve(const IsphParameters& p, const BoundaryMap& map, ParticleSet& s, Rea
   if (frozen) s.p = *frozen;
   std::vector<Real> gx(s.size()), gy(s.size());
   pressure_gradient_with_walls(s, ws.neighbours(), ws.kernel(), map, gx, gy);
-  if (p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhost) {
-    add_air_ghost_gradient(s, ws.neighbours(), ws.kernel(), gx, gy);
+  if (has_air_ghosts(p.ppe.free_surface_pressure)) {
+    add_air_ghost_gradient(s, ws.neighbours(), ws.kernel(), gx, gy, p.ppe.free_surface_pressure, p.dx);
   }
   Accel a{std::vector<Real>(s.size()), s.p};
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -19,24 +19,59 @@ Real lattice_laplacian_weight(const CubicSplineKernel2D& kernel, Real eta, Real 
   return sum;
 }
 
+Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx) {
+  const Real rmax = kernel.support_radius();
+  const int n = static_cast<int>(std::ceil(rmax / dx));
+  Real sum = 0;
+  for (int b = -n; b <= n; ++b) {
+    for (int a = -n; a <= n; ++a) {
+      if (a == 0 && b == 0) continue;
+      const Real r2 = (a * a + b * b) * dx * dx;
+      if (r2 >= rmax * rmax) continue;
+      sum -= kernel.dWdr_over_r(std::sqrt(r2)) * (a * dx) * (a * dx);
+    }
+  }
+  return sum;
+}
+
 void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, std::span<Real> gx,
-                            std::span<Real> gy) {
+                            std::span<Real> gy, FreeSurfacePressure mode, Real dx) {
+  const bool extrapolated = mode == FreeSurfacePressure::AirGhostExtrapolated;
+  const Real q_full = extrapolated ? lattice_gradient_moment(kernel, dx) : 0.0;
+  const Real delta = extrapolated ? air_ghost_surface_distance(dx) : 1.0;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     if (!s.free_surface[i] || s.kind[i] == ParticleKind::Dummy) continue;
-    Real sx = 0, sy = 0;  // sum_j m_j grad_i W_ij over the real neighbours
+    // T0 = sum_j m_j grad_i W_ij and B = sum_j m_j grad_i W_ij (r_j - r_i)^T
+    // over the real neighbours
+    Real sx = 0, sy = 0, bxx = 0, bxy = 0, byx = 0, byy = 0;
     for (const Index j : nl.of(i)) {
-      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
-      sx += s.m[j] * F * dx;
-      sy += s.m[j] * F * dy;
+      const Real rx = s.x[i] - s.x[j], ry = s.y[i] - s.y[j];
+      const Real F = kernel.dWdr_over_r(std::sqrt(rx * rx + ry * ry));
+      sx += s.m[j] * F * rx;
+      sy += s.m[j] * F * ry;
+      bxx -= s.m[j] * F * rx * rx;
+      bxy -= s.m[j] * F * rx * ry;
+      byx -= s.m[j] * F * ry * rx;
+      byy -= s.m[j] * F * ry * ry;
     }
     const Real c = s.p[i] / (s.rho[i] * s.rho[i]);
-    gx[i] -= c * sx;  // + (P_i/rho_i^2) sum_a m_a grad_i W_ia, sum_a = -sum_j
-    gy[i] -= c * sy;
+    if (!extrapolated) {
+      gx[i] -= c * sx;  // + (P_i/rho_i^2) sum_a m_a grad_i W_ia, sum_a = -sum_j
+      gy[i] -= c * sy;
+      continue;
+    }
+    // Ghosts at P_a = P_i (1 - d_a/delta), d_a = (r_a - r_i) . n:
+    // (P_i/rho_i^2) sum_a m_a (2 - d_a/delta) grad_i W_ia
+    //   = (P_i/rho_i^2) [-2 T0 - (m_i q_full n - B n) / delta],  n = -T0/|T0|.
+    const Real t0 = std::hypot(sx, sy);
+    if (t0 <= 0) continue;  // a full, symmetric support: no air to see
+    const Real nx = -sx / t0, ny = -sy / t0, mq = s.m[i] * q_full;
+    gx[i] += c * (-2 * sx - (mq * nx - (bxx * nx + bxy * ny)) / delta);
+    gy[i] += c * (-2 * sy - (mq * ny - (byx * nx + byy * ny)) / delta);
   }
 }
 

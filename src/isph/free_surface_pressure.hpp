@@ -84,10 +84,13 @@ density, so with `air_ghost` a surface particle's Eq. (19) source is 0
 
 namespace isph {
 
-enum class FreeSurfacePressure { DirichletOnParticles, AirGhost };
-inline constexpr NameTable<FreeSurfacePressure, 2> kFreeSurfacePressures{
+enum class FreeSurfacePressure { DirichletOnParticles, AirGhost, AirGhostExtrapolated };
+inline constexpr NameTable<FreeSurfacePressure, 3> kFreeSurfacePressures{
     {{"dirichlet_on_particles", FreeSurfacePressure::DirichletOnParticles},
-     {"air_ghost", FreeSurfacePressure::AirGhost}}};
+     {"air_ghost", FreeSurfacePressure::AirGhost},
+     {"air_ghost_extrapolated", FreeSurfacePressure::AirGhostExtrapolated}}};
+/// True for the conditions that make surface particles PPE unknowns with air ghosts.
+[[nodiscard]] inline bool has_air_ghosts(FreeSurfacePressure f) { return f != FreeSurfacePressure::DirichletOnParticles; }
 [[nodiscard]] inline FreeSurfacePressure free_surface_pressure_from_name(std::string_view name) {
   return choose_by_name("free-surface pressure condition", name, kFreeSurfacePressures);
 }
@@ -98,10 +101,23 @@ inline constexpr NameTable<FreeSurfacePressure, 2> kFreeSurfacePressures{
 /// full support, per unit neighbour mass.
 [[nodiscard]] Real lattice_laplacian_weight(const CubicSplineKernel2D& kernel, Real eta, Real dx);
 
-/// Add the air ghosts' term -(P_i/rho_i^2) sum_j m_j grad_i W_ij to the
-/// gradient (gx, gy) of every flagged non-dummy particle (see the header).
+/// q_full = sum over the lattice offsets k != 0 inside the support of
+/// -(dW/dr / r) x_k^2: the second moment of the kernel gradient of a full
+/// support, per unit neighbour mass (on the square lattice
+/// sum_k -(dW/dr/r) r_k r_k^T = q_full I).
+[[nodiscard]] Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx);
+
+/// Where the extrapolated ghosts put P = 0: half a spacing beyond the
+/// surface particle, the top of the water a particle stands for.
+[[nodiscard]] inline Real air_ghost_surface_distance(Real dx) { return 0.5 * dx; }
+
+/// Add the air ghosts' term to the symmetric gradient (gx, gy) of every
+/// flagged non-dummy particle (see the header): for `air_ghost`
+/// -(P_i/rho_i^2) sum_j m_j grad_i W_ij; for `air_ghost_extrapolated` the
+/// term of ghosts at P_a = P_i (1 - d_a / delta). `dx` is the lattice spacing.
 void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, std::span<Real> gx,
-                            std::span<Real> gy);
+                            std::span<Real> gy,
+                            FreeSurfacePressure mode = FreeSurfacePressure::AirGhost, Real dx = 0);
 
 }  // namespace isph

@@ -10,9 +10,12 @@ namespace isph {
 template <class Form>
 void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList& nl,
                                       const CubicSplineKernel2D& kernel, Real eta,
-                                      const BoundaryMap& map, bool air_ghost, Real dx) {
+                                      const BoundaryMap& map, FreeSurfacePressure surface, Real dx) {
   const std::size_t n = s.size();
   const Real eta2 = eta * eta;
+  const bool air_ghost = has_air_ghosts(surface);
+  const bool extrapolated = surface == FreeSurfacePressure::AirGhostExtrapolated;
+  const Real delta = air_ghost_surface_distance(dx);
   // air_ghost: the geometric weight of a full lattice support, per unit mass
   const Real g_full = air_ghost ? lattice_laplacian_weight(kernel, eta, dx) : 0.0;
   unknown_of_.assign(n, -1);
@@ -44,11 +47,14 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
     Real diag = 0;
     bool anchored = false;
     Real support = 0;  // sum_j m_j g_ij, the geometric weight of the real support
+    Real s1x = 0, s1y = 0;  // sum_j m_j g_ij (r_j - r_i), its first moment
     for (const Index j : nl.of(i)) {
       const Real dxij = s.x[i] - s.x[j], dyij = s.y[i] - s.y[j];
       const Real r2 = dxij * dxij + dyij * dyij;
       const Real g = kernel.dWdr_over_r(std::sqrt(r2)) * r2 / (r2 + eta2);
       support += s.m[j] * g;
+      s1x -= s.m[j] * g * dxij;
+      s1y -= s.m[j] * g * dyij;
       const Real a = Form::coefficient(s.m[j], s.rho[i], s.rho[j], g);  // a_ij < 0
       const Index w = pressure_partner(s, map, j, s.x[i], s.y[i]);  // j, or a dummy's facing wall (E-15)
       if (w == i) continue;           // Neumann: a_ij (P_i - P_i) = 0
@@ -61,9 +67,14 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
       }
     }
     if (air_ghost && s.free_surface[i]) {
-      // The empty part of the support is air at P = 0 (free_surface_pressure.hpp):
-      // D_i = G_full - sum_j m_j g_ij, coefficient 2 D_i / rho_i^2, diagonal only.
-      const Real deficit = std::min(s.m[i] * g_full - support, 0.0);
+      // The empty part of the support is air (free_surface_pressure.hpp). Ghosts
+      // at P = 0: D_i = G_full - sum_j m_j g_ij, coefficient 2 D_i / rho_i^2.
+      // Extrapolated ghosts, P_a = P_i (1 - d_a/delta): 2 D1_i / (delta rho_i^2),
+      // D1_i = -|sum_j m_j g_ij (r_j - r_i)|, where the empty part lies on one
+      // side; where it lies all around (a drop: D1_i = 0) the P = 0 ghosts, so
+      // the stronger of the two anchors. Diagonal only.
+      Real deficit = std::min(s.m[i] * g_full - support, 0.0);
+      if (extrapolated) deficit = std::min(deficit, -std::hypot(s1x, s1y) / delta);
       if (deficit < 0) {
         diag += 2.0 * deficit / (s.rho[i] * s.rho[i]);
         anchored = true;
@@ -154,7 +165,7 @@ void PressurePoissonSolver::check_anchors(const ParticleSet& s) const {
 void PressurePoissonSolver::assemble(const ParticleSet& s, const NeighbourList& nl,
                                      const CubicSplineKernel2D& kernel, Real eta,
                                      const BoundaryMap& map, const PpeParameters& params, Real dx) {
-  const bool air = params.free_surface_pressure == FreeSurfacePressure::AirGhost;
+  const FreeSurfacePressure air = params.free_surface_pressure;
   if (params.laplacian == PressureLaplacian::ShaoLo2003) {
     fill_rows<PressureLaplacianShaoLo2003>(s, nl, kernel, eta, map, air, dx);
   } else {

@@ -103,7 +103,7 @@ class PressurePoissonSolver {
  private:
   template <class Form>
   void fill_rows(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
-                 Real eta, const BoundaryMap& map, bool air_ghost, Real dx);
+                 Real eta, const BoundaryMap& map, FreeSurfacePressure surface, Real dx);
   void check_anchors(const ParticleSet& s) const;
 
   Matrix A_;

@@ -14,7 +14,7 @@ void DensityInvariantProjection::build_source(StepWorkspace& ws, Real dt) {
   } else {
     ppe_source_density_invariant_shaolo2003(ws.summation_density(), p.fluid.rho0, dt,
                                             ws.source());  // Eq. (19)
-    if (p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhost) {
+    if (has_air_ghosts(p.ppe.free_surface_pressure)) {
       // With air ghosts (free_surface_pressure.hpp) the empty part of a surface
       // particle's support is filled at the rest state, so its completed
       // rho* is the lattice density: no source of its own (errata E-13).

@@ -96,8 +96,9 @@ void StepWorkspace::correct_velocity(Real dt) {
   const auto t0 = Clock::now();
   resize_all(s_.size(), gx_, gy_);
   pressure_gradient_with_walls(s_, nl_, kernel_, map_, gx_, gy_);  // (1/rho*) grad P
-  if (params_.ppe.free_surface_pressure == FreeSurfacePressure::AirGhost) {
-    add_air_ghost_gradient(s_, nl_, kernel_, gx_, gy_);  // the air at P = 0 (E-13)
+  if (has_air_ghosts(params_.ppe.free_surface_pressure)) {
+    add_air_ghost_gradient(s_, nl_, kernel_, gx_, gy_, params_.ppe.free_surface_pressure,
+                           params_.dx);  // the air (E-13)
   }
   for (std::size_t i = 0; i < s_.size(); ++i) {
     if (s_.kind[i] != ParticleKind::Fluid) continue;
