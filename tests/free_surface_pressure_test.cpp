@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "isph/geometry.hpp"
+#include "isph/poisson_solver.hpp"
 #include "isph/sph_operators.hpp"
 
 namespace isph {
@@ -15,11 +16,12 @@ constexpr Real kDx = 0.0035;
 
 struct Tank {
   ParticleSet s;
+  BoundaryMap map;
   NeighbourList nl;
   CubicSplineKernel2D kernel{1.2 * kDx};
   Real eta = 0.1 * 1.2 * kDx;
   Tank() {
-    (void)lay_particles(tank_geometry(12 * kDx, 9 * kDx, 14 * kDx, kDx), FluidProperties{}, s);
+    map = lay_particles(tank_geometry(12 * kDx, 9 * kDx, 14 * kDx, kDx), FluidProperties{}, s);
     CellLinkedList cells(kernel.support_radius());
     cells.build(s.x, s.y);
     cells.find_neighbours(s.x, s.y, nl);
@@ -98,11 +100,83 @@ TEST(FreeSurfacePressure, AirTermCancelsTheSelfPartOfTheSymmetricGradient) {
   EXPECT_LT(gy[top], 0.0);
 }
 
+// The water column of the tank with a hydrostatic pressure that vanishes half
+// a spacing above its top row (y = 9 dx), every density rho0 and the top row
+// flagged: the state the extrapolated ghosts are built to reproduce.
+struct HydrostaticColumn : Tank {
+  static constexpr Real kTop = 9 * kDx, kRhoG = 1000.0 * 9.81;
+  HydrostaticColumn() {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s.rho[i] = 1000.0;
+      s.p[i] = kRhoG * (kTop + air_ghost_surface_distance(kDx) - s.y[i]);
+      s.free_surface[i] = s.kind[i] == ParticleKind::Fluid && std::abs(s.y[i] - kTop) < 1e-9 ? 1 : 0;
+    }
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s.kind[i] == ParticleKind::Dummy) s.p[i] = s.p[map.mirror[i]];
+    }
+  }
+  // (-A P)_i of the assembled PPE row of particle i, in units of its diagonal times P_i.
+  Real row_residual(FreeSurfacePressure mode, std::size_t i) const {
+    PressurePoissonSolver ppe;
+    PpeParameters params;
+    params.free_surface_pressure = mode;
+    ppe.assemble(s, nl, kernel, eta, map, params, kDx);
+    const auto& A = ppe.matrix();
+    const int r = ppe.unknown_of()[i];
+    Real sum = 0, diag = 0;
+    for (PressurePoissonSolver::Matrix::InnerIterator it(A, r); it; ++it) {
+      sum += it.value() * s.p[ppe.particle_of()[static_cast<std::size_t>(it.col())]];
+      if (it.col() == r) diag = it.value();
+    }
+    return sum / (diag * s.p[i]);
+  }
+};
+
+// Property [Gibou2002, Sec. 2]: with ghosts extrapolated linearly to P = 0
+// half a spacing above the surface particle, a pressure that is linear and
+// vanishes there is a discrete solution of the Laplacian row of a top-row
+// particle, as it is of an interior one (both about 1e-15 of the diagonal
+// term: round-off, the lattice being exact). The P = 0 ghosts of `air_ghost`
+// put the zero on the missing lattice sites, one and two spacings up, and
+// the same pressure leaves a residual of several per cent of the diagonal:
+// the test tells the two apart.
+TEST(FreeSurfacePressure, ExtrapolatedGhostsMakeTheHydrostaticPressureASolution) {
+  HydrostaticColumn t;
+  const std::size_t top = t.fluid_at(6 * kDx, 9 * kDx), inner = t.fluid_at(6 * kDx, 5 * kDx);
+  ASSERT_LT(top, t.s.size());
+  ASSERT_LT(inner, t.s.size());
+  EXPECT_NEAR(t.row_residual(FreeSurfacePressure::AirGhostExtrapolated, top), 0.0, 1e-12);
+  EXPECT_NEAR(t.row_residual(FreeSurfacePressure::AirGhostExtrapolated, inner), 0.0, 1e-12);
+  EXPECT_GT(std::abs(t.row_residual(FreeSurfacePressure::AirGhost, top)), 0.02);
+}
+
+// Property: with the extrapolated ghosts the symmetric gradient of that
+// pressure at a top-row particle equals the gradient at an interior particle
+// (the full-lattice sum; 1e-12 relative: round-off), pointing down, with no
+// sideways part; the P = 0 ghosts give a different one.
+TEST(FreeSurfacePressure, ExtrapolatedGhostsCompleteTheGradientAtTheSurface) {
+  HydrostaticColumn t;
+  const std::size_t top = t.fluid_at(6 * kDx, 9 * kDx), inner = t.fluid_at(6 * kDx, 5 * kDx);
+  ASSERT_LT(top, t.s.size());
+  ASSERT_LT(inner, t.s.size());
+  std::vector<Real> gx(t.s.size()), gy(t.s.size());
+  pressure_gradient_over_rho(t.s, t.nl, t.kernel, t.s.p, gx, gy);
+  std::vector<Real> ex = gx, ey = gy;
+  add_air_ghost_gradient(t.s, t.nl, t.kernel, ex, ey, FreeSurfacePressure::AirGhostExtrapolated, kDx);
+  EXPECT_LT(gy[inner], 0.0);
+  EXPECT_NEAR(ey[top], gy[inner], 1e-12 * std::abs(gy[inner]));
+  EXPECT_NEAR(ex[top], 0.0, 1e-12 * std::abs(gy[inner]));
+  EXPECT_EQ(ey[inner], gy[inner]);  // unflagged: untouched
+  add_air_ghost_gradient(t.s, t.nl, t.kernel, gx, gy, FreeSurfacePressure::AirGhost, kDx);
+  EXPECT_GT(std::abs(gy[top] - gy[inner]), 0.05 * std::abs(gy[inner]));
+}
+
 TEST(FreeSurfacePressure, ChosenByName) {
   EXPECT_EQ(free_surface_pressure_from_name("dirichlet_on_particles"), FreeSurfacePressure::DirichletOnParticles);
   EXPECT_EQ(free_surface_pressure_from_name("air_ghost"), FreeSurfacePressure::AirGhost);
   EXPECT_THROW((void)free_surface_pressure_from_name("ghost"), std::invalid_argument);
   EXPECT_STREQ(to_string(FreeSurfacePressure::AirGhost), "air_ghost");
+  EXPECT_EQ(free_surface_pressure_from_name("air_ghost_extrapolated"), FreeSurfacePressure::AirGhostExtrapolated);
 }
 
 }  // namespace

@@ -18,7 +18,14 @@ add_executable(hydrostatic_tank hydrostatic_tank.cpp)
 target_link_libraries(hydrostatic_tank PRIVATE isph isph_flags)
 add_test(NAME verification.hydrostatic_tank
          COMMAND hydrostatic_tank --csv ${CMAKE_CURRENT_BINARY_DIR}/hydrostatic_tank.csv)
-set_tests_properties(verification.hydrostatic_tank PROPERTIES LABELS verification TIMEOUT 1200)
+# The two configurations run side by side under ctest -j2, one thread each
+# (two OpenMP teams on two cores would spin against each other).
+set_tests_properties(verification.hydrostatic_tank PROPERTIES LABELS verification TIMEOUT 1800
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME verification.hydrostatic_tank_ghost
+         COMMAND hydrostatic_tank --configuration ghost --csv ${CMAKE_CURRENT_BINARY_DIR}/hydrostatic_tank_ghost.csv)
+set_tests_properties(verification.hydrostatic_tank_ghost PROPERTIES LABELS verification TIMEOUT 2400
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
 
 add_executable(projection_drift projection_drift.cpp)
 target_link_libraries(projection_drift PRIVATE isph isph_flags)

@@ -129,9 +129,10 @@ Snapshot measure(const Simulation& sim, const ParticleSet& initial, Real y_s, Re
 }
 
 Run run(const std::string& projection, const std::string& laplacian, Real dx,
-        const std::vector<Real>& checkpoints, const IsphParameters& base) {
+        const std::vector<Real>& checkpoints, const IsphParameters& base, bool dt_with_dx) {
   IsphParameters p = base;
   p.dx = dx;
+  if (dt_with_dx) p.time.dt_fixed = base.time.dt_fixed * dx / 0.0035;
   p.projection = projection;
   p.ppe.laplacian = pressure_laplacian_from_name(laplacian);
   const Real H = 0.15;
@@ -174,12 +175,24 @@ Run run(const std::string& projection, const std::string& laplacian, Real dx,
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows line by line under ctest
-  bool quick = false;
+  bool quick = false, dt_with_dx = false, ghost = false;
   std::string csv_path;
   IsphParameters base;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[a], "--configuration") == 0 && a + 1 < argc) {
+      const std::string c = argv[++a];
+      if (c == "ghost") {
+        base.ppe.free_surface_pressure = FreeSurfacePressure::AirGhostExtrapolated;
+        base.surface_gradient_factor = 1.0;
+        base.density_source = DensitySource::ShaoLo2003;
+        dt_with_dx = true;
+        ghost = true;
+      } else if (c != "paper") {
+        std::fprintf(stderr, "%s: --configuration must be paper or ghost, not '%s'\n", argv[0], c.c_str());
+        return 2;
+      }
     } else if (std::strcmp(argv[a], "--free-surface-pressure") == 0 && a + 1 < argc) {
       base.ppe.free_surface_pressure = free_surface_pressure_from_name(argv[++a]);
     } else if (std::strcmp(argv[a], "--density-source") == 0 && a + 1 < argc) {
@@ -214,7 +227,7 @@ int main(int argc, char** argv) {
   for (const Real dx : spacings) {
     for (const char* proj : {"divergence_free", "density_invariant"}) {
       for (const char* lap : {"shao_lo_2003", "lee_2008"}) {
-        const Run r = run(proj, lap, dx, checkpoints, base);
+        const Run r = run(proj, lap, dx, checkpoints, base, dt_with_dx);
         for (const auto& s : r.snaps) {
           if (s.failed) {
             std::printf("%-17s %-12s %6.2f %5.2f | run failed: %s\n", proj, lap, dx * 1e3, s.t,
@@ -235,12 +248,13 @@ int main(int argc, char** argv) {
               ++failures;
             }
           };
-          if (std::abs(s.t - 0.05) < 1e-9) {  // declared bounds at t = 0.05 s
+          const bool early = std::abs(s.t - 0.05) < 1e-9 || std::abs(s.t - 0.1) < 1e-9;
+          if (!ghost && std::abs(s.t - 0.05) < 1e-9) {  // the paper's: declared bounds at t = 0.05 s
             check(!s.failed, "the run failed before 0.05 s");
             check(s.failed || s.drift < 0.25, "no particle moved more than 0.25 dx");
             check(s.failed || s.p_rms < 0.01, "RMS pressure error below 1 % of rho0 g H");
           }
-          if (std::abs(s.t - 0.1) < 1e-9) {  // declared bounds at t = 0.1 s
+          if (!ghost && std::abs(s.t - 0.1) < 1e-9) {  // the paper's: declared bounds at t = 0.1 s
             check(!s.failed, "the run failed before 0.1 s");
             if (!s.failed) {
               check(s.slope > 0.95 && s.slope < 1.05, "pressure slope within 5 % of -rho0 g");
@@ -248,6 +262,24 @@ int main(int argc, char** argv) {
               check(s.p_max < 0.02, "largest pressure error below 2 % of rho0 g H");
               check(s.drift < 1.0, "no particle moved more than 1 dx");
               check(s.ed_max < 1e-3, "|E_d| below 1e-3");
+            }
+          }
+          if (ghost && early) {  // ghost configuration, every combination, 0.05 and 0.1 s
+            check(!s.failed, "the run failed before 0.1 s");
+            if (!s.failed) {
+              check(s.slope > 0.95 && s.slope < 1.05, "pressure slope within 5 % of -rho0 g");
+              check(s.p_rms < 0.01, "RMS pressure error below 1 % of rho0 g H");
+              check(std::abs(s.zero_dx - 0.5) < 0.25, "fitted P(y) = 0 within 0.25 dx of the top of the water");
+              check(s.drift < 0.5, "no particle moved more than 0.5 dx");
+              check(s.ed_max < 1e-3, "|E_d| below 1e-3");
+            }
+          }
+          if (ghost && std::string(proj) == "density_invariant") {  // Eq. (19): to 1 s
+            check(!s.failed, "the run failed before 1 s");
+            if (!s.failed) {
+              check(s.p_rms < 0.006, "RMS pressure error below 0.6 % of rho0 g H (the lattice floor 0.52 % + 0.08 %)");
+              check(std::abs(s.slope - 1) < 0.02, "pressure slope within 2 % of -rho0 g");
+              if (s.t < 0.2 + 1e-9) check(s.drift < 0.5, "no particle moved more than 0.5 dx (to 0.2 s)");
             }
           }
           if (std::abs(s.t - 1.0) < 1e-9 && !s.failed) {

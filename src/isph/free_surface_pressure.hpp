@@ -23,6 +23,15 @@ The alternative, chosen by name (`method.free_surface_pressure`):
   implicit SPH Laplacian; Band et al. 2018, ACM TOG 37(2), "Pressure
   boundaries for implicit incompressible SPH"; cited for the idea, the
   discretisation below is ours).
+- `air_ghost_extrapolated`: the same ghosts, but carrying the pressure
+  extrapolated linearly from P_i to P = 0 half a spacing beyond the surface
+  particle (the top of the cell of water it stands for), the ghost-fluid
+  treatment of a Dirichlet condition on a boundary between nodes
+  [Gibou2002: Gibou, Fedkiw, Cheng & Kang, JCP 176 (2002), Sec. 2]. With
+  `air_ghost` the zero of the pressure lands between the first and second
+  missing rows (1.2-1.5 dx above the top row, measured, E-13); with the
+  extrapolation a linear pressure vanishing at the top of the water is an
+  exact discrete solution of the surface rows (tests/free_surface_pressure_test.cpp).
 
 ## The Laplacian row (Eqs. 27/28 with air)
 Both Laplacian forms are L(P)_i = sum_j a_ij (P_i - P_j) with
@@ -43,6 +52,29 @@ their coefficient, 8/(2 rho_i)^2 = 2/rho_i^2:
 The added term sits on the diagonal only; it is the Dirichlet anchor of
 the row (poisson_solver.cpp). It applies to every flagged particle that is
 not a dummy: fluid, and wall particles above the water line (errata E-12).
+
+## The extrapolated ghosts (`air_ghost_extrapolated`)
+A ghost a at distance d_a = (r_a - r_i) . n beyond particle i (n the
+outward normal) carries P_a = P_i (1 - d_a / delta), delta = dx/2. In the
+row, sum_a c_a (P_i - P_a) = (2 / (delta rho_i^2)) D1_i P_i with
+D1_i = sum_a m_a g_ia d_a, the first moment of the deficit along n. On the
+lattice sum_k m g_k (r_k - r_i) = 0, so the deficit's first moment is minus
+the real support's, S1_i = sum_j m_j g_ij (r_j - r_i), and n is the
+direction it points away from: D1_i = -|S1_i|, no normal to estimate.
+Where the empty part of the support lies all around (a drop, a particle
+thrown clear: S1_i = 0, no one normal), the zeroth-order term of
+`air_ghost` is the larger and is taken: the row keeps the stronger of the
+two anchors. In the gradient, with T0 = sum_j m_j grad_i W_ij,
+B = sum_j m_j grad_i W_ij (r_j - r_i)^T and, on the lattice,
+sum_k m grad W_k (r_k)^T = m q_full I (`lattice_gradient_moment`),
+
+    (P_i/rho_i^2) sum_a m_a (2 - d_a/delta) grad_i W_ia
+        = (P_i/rho_i^2) [-2 T0 - (m_i q_full n - B n) / delta],  n = -T0/|T0|,
+
+which completes the symmetric sum of a linear pressure to its full-lattice
+value (test as above). Measured in the tank at rest (E-13): the fitted zero
+of P(y) sits 0.42-0.5 dx above the top row, where it is put, instead of
+1.2-1.5 dx.
 
 ## The pressure gradient with air
 The symmetric gradient of sph_operators.hpp, with the ghosts a (mass m_i,
