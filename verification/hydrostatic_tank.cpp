@@ -279,7 +279,7 @@ int main(int argc, char** argv) {
             if (!s.failed) {
               check(s.p_rms < 0.006, "RMS pressure error below 0.6 % of rho0 g H (the lattice floor 0.52 % + 0.08 %)");
               check(std::abs(s.slope - 1) < 0.02, "pressure slope within 2 % of -rho0 g");
-              if (s.t < 0.2 + 1e-9) check(s.drift < 0.5, "no particle moved more than 0.5 dx (to 0.2 s)");
+              check(s.drift < 0.25, "no particle moved more than 0.25 dx");
             }
           }
           if (std::abs(s.t - 1.0) < 1e-9 && !s.failed) {

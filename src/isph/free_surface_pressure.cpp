@@ -34,6 +34,37 @@ Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx) {
   return sum;
 }
 
+void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
+                            const CubicSplineKernel2D& kernel, Real dx, std::span<Real> rho) {
+  const Real rmax = kernel.support_radius(), cell2 = 0.25 * dx * dx;
+  const int n = static_cast<int>(std::ceil(rmax / dx));
+  const auto count = static_cast<std::ptrdiff_t>(s.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    if (!s.free_surface[i] || s.kind[i] == ParticleKind::Dummy) continue;
+    Real ghosts = 0;
+    for (int b = -n; b <= n; ++b) {
+      for (int a = -n; a <= n; ++a) {
+        if (a == 0 && b == 0) continue;
+        const Real r = std::sqrt(static_cast<Real>(a * a + b * b)) * dx;
+        if (r >= rmax) continue;
+        const Real sx = s.x[i] + a * dx, sy = s.y[i] + b * dx;
+        bool occupied = false;
+        for (const Index j : nl.of(i)) {
+          const Real ex = s.x[j] - sx, ey = s.y[j] - sy;
+          if (ex * ex + ey * ey < cell2) {
+            occupied = true;
+            break;
+          }
+        }
+        if (!occupied) ghosts += s.m[i] * kernel.W(r);
+      }
+    }
+    rho[i] += ghosts;
+  }
+}
+
 void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, std::span<Real> gx,
                             std::span<Real> gy, FreeSurfacePressure mode, Real dx) {

@@ -76,6 +76,21 @@ value (test as above). Measured in the tank at rest (E-13): the fitted zero
 of P(y) sits 0.42-0.5 dx above the top row, where it is put, instead of
 1.2-1.5 dx.
 
+## The density the ghosts add (Eq. 19)
+With the summation-density source of Eq. (19) a surface particle reads its
+one-sided support as a density deficit (rho* ~ 0.78 rho0). `air_ghost`
+takes the completed support to be the lattice density, whatever the
+particles do, so a surface particle has no source of its own: the surface
+row has no density feedback, and in the tank it creeps sideways (0.9-2.3 dx
+by 1 s, E-13). `air_ghost_extrapolated` counts the ghosts instead: a site
+r_i + (a, b) dx of the lattice inside the support is empty when no real
+particle (water, wall or dummy) lies within half a spacing of it, the site's
+own cell; the mass m_i W(|(a, b)| dx) of each empty site is added to rho*_i.
+A flat surface at rest completes to the lattice density exactly; a surface
+row that bunches up keeps its empty sites above and gains real neighbours,
+so it reads denser and the pressure pushes it apart; a corner particle's
+sites beside the wall are taken by wall particles, not by ghosts.
+
 ## The pressure gradient with air
 The symmetric gradient of sph_operators.hpp, with the ghosts a (mass m_i,
 P_a = 0) added, is
@@ -138,6 +153,13 @@ inline constexpr NameTable<FreeSurfacePressure, 3> kFreeSurfacePressures{
 /// support, per unit neighbour mass (on the square lattice
 /// sum_k -(dW/dr/r) r_k r_k^T = q_full I).
 [[nodiscard]] Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx);
+
+/// Eq. (19) with `air_ghost_extrapolated`: add to rho (the summation density
+/// of every flagged non-dummy particle) the mass of the ghosts standing on
+/// the empty sites of the lattice around it: the sites r_i + (a, b) dx inside
+/// the support with no real particle within half a spacing (see the header).
+void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
+                            const CubicSplineKernel2D& kernel, Real dx, std::span<Real> rho);
 
 /// Where the extrapolated ghosts put P = 0: half a spacing beyond the
 /// surface particle, the top of the water a particle stands for.
