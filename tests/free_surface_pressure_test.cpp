@@ -171,6 +171,35 @@ TEST(FreeSurfacePressure, ExtrapolatedGhostsCompleteTheGradientAtTheSurface) {
   EXPECT_GT(std::abs(gy[top] - gy[inner]), 0.05 * std::abs(gy[inner]));
 }
 
+// Property: the ghosts on the empty lattice sites complete the summation
+// density of a top-row particle of the lattice to that of an interior
+// particle (1e-12 relative: round-off) and add nothing to an unflagged one;
+// when its two row neighbours close in by 0.1 dx, the sites above stay empty
+// and it reads denser than the lattice (the feedback of Eq. 19 the surface
+// row has with them), while the P = 0 completion of `air_ghost` would read
+// the lattice density whatever the row does.
+TEST(FreeSurfacePressure, EmptySitesCompleteTheSurfaceDensity) {
+  Tank t;
+  const std::size_t top = t.fluid_at(6 * kDx, 9 * kDx), inner = t.fluid_at(6 * kDx, 5 * kDx);
+  const std::size_t left = t.fluid_at(5 * kDx, 9 * kDx), right = t.fluid_at(7 * kDx, 9 * kDx);
+  ASSERT_LT(std::max({top, inner, left, right}), t.s.size());
+  for (std::size_t i = 0; i < t.s.size(); ++i) t.s.free_surface[i] = 0;
+  t.s.free_surface[top] = 1;
+  std::vector<Real> rho(t.s.size());
+  density_summation(t.s, t.nl, t.kernel, rho);
+  std::vector<Real> completed = rho;
+  add_empty_site_density(t.s, t.nl, t.kernel, kDx, completed);
+  EXPECT_LT(rho[top], 0.85 * rho[inner]);
+  EXPECT_NEAR(completed[top], rho[inner], 1e-12 * rho[inner]);
+  EXPECT_EQ(completed[inner], rho[inner]);
+  t.s.x[left] += 0.1 * kDx;
+  t.s.x[right] -= 0.1 * kDx;
+  density_summation(t.s, t.nl, t.kernel, rho);
+  completed = rho;
+  add_empty_site_density(t.s, t.nl, t.kernel, kDx, completed);
+  EXPECT_GT(completed[top], rho[inner] * (1 + 1e-3));
+}
+
 TEST(FreeSurfacePressure, ChosenByName) {
   EXPECT_EQ(free_surface_pressure_from_name("dirichlet_on_particles"), FreeSurfacePressure::DirichletOnParticles);
   EXPECT_EQ(free_surface_pressure_from_name("air_ghost"), FreeSurfacePressure::AirGhost);

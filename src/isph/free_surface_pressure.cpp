@@ -36,7 +36,7 @@ Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx) {
 
 void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, Real dx, std::span<Real> rho) {
-  const Real rmax = kernel.support_radius(), cell2 = 0.25 * dx * dx;
+  const Real rmax = kernel.support_radius(), r_empty = kEmptySiteRadius * dx, r_empty2 = r_empty * r_empty;
   const int n = static_cast<int>(std::ceil(rmax / dx));
   const auto count = static_cast<std::ptrdiff_t>(s.size());
 #pragma omp parallel for schedule(dynamic, 64)
@@ -53,7 +53,7 @@ void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
         bool occupied = false;
         for (const Index j : nl.of(i)) {
           const Real ex = s.x[j] - sx, ey = s.y[j] - sy;
-          if (ex * ex + ey * ey < cell2) {
+          if (ex * ex + ey * ey < r_empty2) {
             occupied = true;
             break;
           }

@@ -84,8 +84,16 @@ particles do, so a surface particle has no source of its own: the surface
 row has no density feedback, and in the tank it creeps sideways (0.9-2.3 dx
 by 1 s, E-13). `air_ghost_extrapolated` counts the ghosts instead: a site
 r_i + (a, b) dx of the lattice inside the support is empty when no real
-particle (water, wall or dummy) lies within half a spacing of it, the site's
-own cell; the mass m_i W(|(a, b)| dx) of each empty site is added to rho*_i.
+particle (water, wall or dummy) lies within 0.9 dx of it; the mass
+m_i W(|(a, b)| dx) of each empty site is added to rho*_i. The radius: at
+rest the nearest particle to an empty site is a full spacing away, so any
+radius between dx/2 and dx counts the same sites and the tank does not
+see the choice; in a moving flow the surface particles are disordered,
+and with dx/2 sites inside the water read as empty, the Eq. (19) source of
+the surface particles turns repulsive and throws spray (the gate of §6.1:
+front at the end of the bed by 0.14 s, 337 surface particles); with 0.9 dx
+the gate runs as with the paper's surface condition (232 surface particles
+against 225, front 0.360 m against 0.352 m at 0.14 s; measured, E-13).
 A flat surface at rest completes to the lattice density exactly; a surface
 row that bunches up keeps its empty sites above and gains real neighbours,
 so it reads denser and the pressure pushes it apart; a corner particle's
@@ -154,10 +162,14 @@ inline constexpr NameTable<FreeSurfacePressure, 3> kFreeSurfacePressures{
 /// sum_k -(dW/dr/r) r_k r_k^T = q_full I).
 [[nodiscard]] Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx);
 
+/// A lattice site is empty when no real particle lies within this many
+/// spacings of it (see the header for why 0.9).
+inline constexpr Real kEmptySiteRadius = 0.9;
+
 /// Eq. (19) with `air_ghost_extrapolated`: add to rho (the summation density
 /// of every flagged non-dummy particle) the mass of the ghosts standing on
 /// the empty sites of the lattice around it: the sites r_i + (a, b) dx inside
-/// the support with no real particle within half a spacing (see the header).
+/// the support with no real particle within kEmptySiteRadius dx (see the header).
 void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, Real dx, std::span<Real> rho);
 

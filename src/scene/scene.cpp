@@ -65,7 +65,8 @@ const std::vector<Key>& keys() {
       {"method.beta", 0.99, "-", Kind::Positive, "free-surface threshold beta (§3.5)"},
       {"method.position_divergence_threshold", 1.5, "-", Kind::Positive, "div r threshold of position_divergence"},
       {"method.free_surface_pressure", "dirichlet_on_particles", "-", Kind::Text,
-       "dirichlet_on_particles (P = 0 on surface particles, §3.5) or air_ghost (P = 0 on the air outside, E-13)"},
+       "dirichlet_on_particles (P = 0 on surface particles, §3.5), air_ghost (P = 0 on the air outside) or "
+       "air_ghost_extrapolated (P = 0 half a spacing above the surface particles; E-13)"},
       {"method.surface_gradient_factor", 2.0, "-", Kind::Positive, "factor on the pressure gradient at the surface (§3.5)"},
       {"solver.preconditioner", "jacobi", "-", Kind::Text, "BiCGSTAB preconditioner: jacobi or ilut"},
       {"solver.tolerance", 1e-9, "-", Kind::Positive, "relative residual of the PPE solve"},
