@@ -4,43 +4,72 @@
 **Paper artefact:** none; the sign test of the whole ISPH step, and the
 simplest state the gate flow of §6.1 starts from.
 **Command:** `ctest -L verification -R hydrostatic` or
-`build/verification/hydrostatic_tank [--quick] [--csv FILE]
-[--free-surface-pressure NAME] [--surface-gradient-factor F] [--density-source NAME]`
-(the options measure the alternatives of errata E-13; the ctest runs the
-paper's defaults).
-**Runtime:** about a minute on 2 cores (`--quick`: dx = 3.5 mm only).
+`build/verification/hydrostatic_tank [--configuration paper|ghost] [--quick]
+[--csv FILE] [--free-surface-pressure NAME] [--surface-gradient-factor F]
+[--density-source NAME]` (the options after the configuration override it,
+to measure the alternatives of errata E-13; the ctests run the two
+configurations, `verification.hydrostatic_tank` and
+`verification.hydrostatic_tank_ghost`).
+**Runtime:** paper 2-4 min, ghost 5-9 min on one core (`--quick`: dx = 3.5 mm
+only, under a minute).
 
 Water 0.15 m deep at rest in a tank 0.15 m wide (the water block of §6.1),
-at dx = 3.5 mm and 1.75 mm, for both projections and both Laplacians, with
-the paper's dt = 1 ms, run to t = 1 s. At checkpoints we compare the pressure
-of the interior fluid particles with the hydrostatic one,
+at dx = 3.5 mm and 1.75 mm, for both projections and both Laplacians, run
+to t = 1 s, in two configurations:
+
+- `paper`: §3.5 as printed (P = 0 on the surface particles, their gradient
+  doubled), projection 2 with the Ataie-Ashtiani & Shobeyri source
+  (Eq. 20), the paper's dt = 1 ms at both spacings;
+- `ghost`: P = 0 half a spacing above the surface particles by extrapolated
+  air ghosts (`air_ghost_extrapolated`, gradient factor 1,
+  src/isph/free_surface_pressure.hpp), projection 2 with Shao & Lo's
+  summation-density source (Eq. 19) with the ghosts' mass on the empty
+  lattice sites, and dt = 1 ms dx / 3.5 mm (Eq. 19 at 1.75 mm and 1 ms
+  lets the bed rows blow up within 0.05 s with either surface condition).
+
+At checkpoints we compare the pressure of the interior fluid particles with
+the hydrostatic one,
 
     P_ref = rho0 g (y_s - y),
 
-y_s the height of the initial top row, where the Dirichlet condition P = 0 is
-imposed (§3.5): the discrete free surface sits on the surface particles,
-half a spacing below the top of the water column. (With `air_ghost`, P = 0
-is imposed on the first row of air ghosts, and y_s is one spacing above the
-top row.) The column "zero/dx" is where the fitted P(y) vanishes, above the
-top row, and "(col,row)" where the particle that moved most started. Errors are relative to
+y_s the height where the method imposes P = 0: the initial top row for the
+paper's (the discrete free surface sits on the surface particles, half a
+spacing below the top of the water column); the top of the water, half a
+spacing above the top row, for `air_ghost_extrapolated` (and one spacing
+above it for `air_ghost`, on its first row of ghosts). The column "zero/dx"
+is where the fitted P(y) vanishes, above the top row, and "(col,row)"
+where the particle that moved most started. Errors are relative to
 rho0 g y_s. We also follow the largest displacement of any fluid particle
 (in dx), the largest speed, and E_d of Eq. (24).
 
 ## What we found (the reason for the bounds below)
-The pressure is hydrostatic to well under 1 % of rho0 g H early on, and
-positive and rising with depth. But the water is not a discrete equilibrium
-of either projection: the first projection leaves a head about 2 dx short
-(tests/poisson_solver_test.cpp), the column settles, and at the two corners
+*Paper's configuration.* The pressure is hydrostatic to well under 1 % of
+rho0 g H early on, positive and rising with depth. But at the two corners
 where the free surface meets the side walls a disturbance grows
-exponentially (rate about 20 /s, independent of dt, of the viscosity and of
-the Laplacian form) until the surface layer overturns, at about
-t = 0.2-0.3 s at dx = 3.5 mm. This is the instability the paper itself
-names for projection (1) ("unstable when particle spacing becomes
-anisotropic", §1) and which later work cures with particle shifting; it is
-recorded in paper/errata.md (E-13), with what we tried. So:
+exponentially (about 20 /s, independent of dt, viscosity and Laplacian)
+until the surface layer overturns, at t = 0.2-0.3 s at dx = 3.5 mm: a
+static instability of the top two lattice rows, whose surface particles at
+P = 0 have no sideways stiffness of their own (verification/surface_mode.cpp,
+errata E-13).
+
+*Ghost configuration.* With P = 0 half a spacing above the surface
+particles the top rows are stable and the fitted zero of P(y) sits
+0.42-0.46 dx above the top row, where it is put. Projection 2 with Eq. (19)
+holds the tank for the whole second: RMS 0.45-0.47 % of rho0 g H, largest
+displacement 0.03 dx, at both spacings and with both Laplacians. The
+0.45 % is the floor of the lattice: the symmetric gradient of a linear
+pressure on the square lattice at h = 1.2 dx is 0.991 of its value (the
+cubic spline's normalisation, tests/free_surface_pressure_test.cpp reads
+-9.72 for -9.81), so the equilibrium slope is 1.009 rho0 g and the RMS of
+that slope error over the column is 0.9 % / sqrt(3) = 0.52 % (a lattice
+error, not a convergence error: it does not change with dx at fixed h/dx,
+E-07). Projection 1, and projection 2 with Eq. (20) (the same source, §5),
+have no density feedback: the top rows compress (first order in dt) and
+after 0.2 s the column rearranges (2-10 dx by 0.5 s): not met, and not a
+question of the surface condition (E-13).
 
 ## Declared bounds (the test fails outside them)
-For every combination:
+Paper's configuration, every combination:
 - at t = 0.05 s: no fluid particle has moved more than 0.25 dx (the
   issue's "small fraction of dx"), and the RMS pressure error is below 1 %;
 - at t = 0.1 s (the paper's gate run lasts 0.14 s):
@@ -50,9 +79,21 @@ For every combination:
   - no fluid particle has moved more than 1 dx (the corner disturbance is
     growing by then: 0.04 to 0.47 dx measured);
   - |E_d| (continuity form, interior) has stayed below 1e-3.
-At t = 1 s the chapter prints the same numbers against the issue's targets
-(0.5 % and a small fraction of dx) and says "NOT MET" where they fail;
-those lines report, they do not decide.
+Ghost configuration:
+- every combination, at 0.05 s and 0.1 s: slope within 5 %, RMS below 1 %,
+  the fitted zero within 0.25 dx of the top of the water (a quarter of the
+  spacing it is put at), no particle moved more than 0.5 dx (still at its
+  own lattice site), |E_d| below 1e-3;
+- projection 2 (Eq. 19), at every checkpoint to t = 1 s: the run is alive;
+  RMS error below 0.6 % of rho0 g H (the 0.52 % lattice floor above, plus
+  0.08 %, the offset of a level 0.035 dx off: the margin catches a surface
+  condition that puts its zero a tenth of a spacing wrong); slope
+  within 2 %; no particle moved more than 0.25 dx (the issue's "small
+  fraction of dx").
+At t = 1 s the chapter prints the numbers against the issue's targets
+(0.5 % and 0.25 dx) and says "NOT MET" where they fail (the paper's
+configuration, and projection 1 in either); those lines report, they do
+not decide.
 */
 #include <algorithm>
 #include <chrono>

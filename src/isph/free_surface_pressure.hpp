@@ -91,7 +91,8 @@ radius between dx/2 and dx counts the same sites and the tank does not
 see the choice; in a moving flow the surface particles are disordered,
 and with dx/2 sites inside the water read as empty, the Eq. (19) source of
 the surface particles turns repulsive and throws spray (the gate of §6.1:
-front at the end of the bed by 0.14 s, 337 surface particles); with 0.9 dx
+front at the end of the bed by 0.14 s, 1342 of 1846 particles flagged; 337
+with 0.71 dx); with 0.9 dx
 the gate runs as with the paper's surface condition (232 surface particles
 against 225, front 0.360 m against 0.352 m at 0.14 s; measured, E-13).
 A flat surface at rest completes to the lattice density exactly; a surface
