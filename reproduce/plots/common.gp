@@ -8,6 +8,7 @@ set style line 1 lc rgb '#1f77b4' lw 2
 set style line 2 lc rgb '#d62728' lw 2 dt 2
 set style line 3 lc rgb '#2ca02c' lw 2
 set style line 4 lc rgb '#9467bd' lw 2 dt 3
+set style line 5 lc rgb '#ff7f0e' lw 2 dt 4
 set style line 9 lc rgb '#9ecae1' pt 7 ps 0.25
 png(name) = sprintf("set terminal pngcairo size 1200,800 font 'Helvetica,11'; set output '%s/%s.png'", dir, name)
 svg(name) = sprintf("set terminal svg size 1200,800 font 'Helvetica,11'; set output '%s/%s.svg'", dir, name)

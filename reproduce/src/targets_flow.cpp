@@ -35,6 +35,15 @@ const Run& gate_air_ghost_run(Context& ctx) {
                  {kGateEvery10ms[0], "method.free_surface_pressure=air_ghost", "method.surface_gradient_factor=1"});
 }
 
+// The gate with P = 0 half a spacing above the surface particles, by air
+// ghosts extrapolated from the water (air_ghost_extrapolated, errata E-13):
+// the surface condition that holds the tank at rest, shown beside the paper's.
+const Run& gate_ghost_extrapolated_run(Context& ctx) {
+  return ctx.run("gate_air_ghost_extrapolated", "gate.json",
+                 {kGateEvery10ms[0], "method.free_surface_pressure=air_ghost_extrapolated",
+                  "method.surface_gradient_factor=1"});
+}
+
 // Index of the output at time t (to half a step), or throw naming the run.
 std::size_t output_at(const Run& r, double t) {
   for (std::size_t k = 0; k < r.output_times.size(); ++k) {
@@ -155,6 +164,13 @@ void table2(Context& ctx) {
       ctx.book->record("table2", "rms_air_ghost_" + time_tag(t),
                        profile_rms_difference(read_surface_csv(ghost.surface_csv(output_at(ghost, t)).string()),
                                               read_surface_csv(vof_surface(ctx, "gate", "1.25mm", t).string())));
+    }
+    const Run& extrapolated = gate_ghost_extrapolated_run(ctx);
+    if (has_output(extrapolated, t)) {
+      ctx.book->record("table2", "rms_air_ghost_extrapolated_" + time_tag(t),
+                       profile_rms_difference(
+                           read_surface_csv(extrapolated.surface_csv(output_at(extrapolated, t)).string()),
+                           read_surface_csv(vof_surface(ctx, "gate", "1.25mm", t).string())));
     }
     ctx.book->record("table2", "vof_mesh_" + time_tag(t), mesh);
     rows.push_back({t, paper[k++], rms, mesh});
@@ -363,6 +379,8 @@ void fig7(Context& ctx) {
   const Series paper_criterion = slope_series(r, dir / "far_slope.csv");
   const Series position_divergence = slope_series(alt, dir / "far_slope_position_divergence.csv");
   const Series air_ghost = slope_series(gate_air_ghost_run(ctx), dir / "far_slope_air_ghost.csv");
+  const Series extrapolated =
+      slope_series(gate_ghost_extrapolated_run(ctx), dir / "far_slope_air_ghost_extrapolated.csv");
   // The paper's ordering (far more hydrostatic than at the gate) once the
   // step's pressure is steady: the air_ghost run.
   for (const double t : {0.10, 0.14}) {
@@ -378,6 +396,7 @@ void fig7(Context& ctx) {
   ctx.book->record("fig7", "far_slope_rms_error", paper_criterion.rms_error);
   ctx.book->record("fig7", "far_slope_rms_error_position_divergence", position_divergence.rms_error);
   ctx.book->record("fig7", "far_slope_rms_error_air_ghost", air_ghost.rms_error);
+  ctx.book->record("fig7", "far_slope_rms_error_air_ghost_extrapolated", extrapolated.rms_error);
 }
 
 // ------------------------------------------------------------ Figs. 8, 9

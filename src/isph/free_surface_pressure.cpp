@@ -4,63 +4,56 @@
 
 namespace isph {
 
-Real lattice_laplacian_weight(const CubicSplineKernel2D& kernel, Real eta, Real dx) {
-  const Real rmax = kernel.support_radius(), eta2 = eta * eta;
+namespace {
+// Calls f(a, b, r2) for every lattice offset (a, b) != 0 inside the support,
+// r2 = |(a, b) dx|^2: the full support the air ghosts complete.
+template <class F>
+void for_each_lattice_offset(const CubicSplineKernel2D& kernel, Real dx, F&& f) {
+  const Real rmax = kernel.support_radius();
   const int n = static_cast<int>(std::ceil(rmax / dx));
-  Real sum = 0;
   for (int b = -n; b <= n; ++b) {
     for (int a = -n; a <= n; ++a) {
-      if (a == 0 && b == 0) continue;
       const Real r2 = (a * a + b * b) * dx * dx;
-      if (r2 >= rmax * rmax) continue;
-      sum += kernel.dWdr_over_r(std::sqrt(r2)) * r2 / (r2 + eta2);
+      if ((a == 0 && b == 0) || r2 >= rmax * rmax) continue;
+      f(a, b, r2);
     }
   }
+}
+}  // namespace
+
+Real lattice_laplacian_weight(const CubicSplineKernel2D& kernel, Real eta, Real dx) {
+  Real sum = 0;
+  for_each_lattice_offset(kernel, dx, [&](int, int, Real r2) {
+    sum += kernel.dWdr_over_r(std::sqrt(r2)) * r2 / (r2 + eta * eta);
+  });
   return sum;
 }
 
 Real lattice_gradient_moment(const CubicSplineKernel2D& kernel, Real dx) {
-  const Real rmax = kernel.support_radius();
-  const int n = static_cast<int>(std::ceil(rmax / dx));
   Real sum = 0;
-  for (int b = -n; b <= n; ++b) {
-    for (int a = -n; a <= n; ++a) {
-      if (a == 0 && b == 0) continue;
-      const Real r2 = (a * a + b * b) * dx * dx;
-      if (r2 >= rmax * rmax) continue;
-      sum -= kernel.dWdr_over_r(std::sqrt(r2)) * (a * dx) * (a * dx);
-    }
-  }
+  for_each_lattice_offset(kernel, dx, [&](int a, int, Real r2) {
+    sum -= kernel.dWdr_over_r(std::sqrt(r2)) * (a * dx) * (a * dx);
+  });
   return sum;
 }
 
 void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, Real dx, std::span<Real> rho) {
-  const Real rmax = kernel.support_radius(), r_empty = kEmptySiteRadius * dx, r_empty2 = r_empty * r_empty;
-  const int n = static_cast<int>(std::ceil(rmax / dx));
+  const Real r_empty = kEmptySiteRadius * dx, r_empty2 = r_empty * r_empty;
   const auto count = static_cast<std::ptrdiff_t>(s.size());
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     if (!s.free_surface[i] || s.kind[i] == ParticleKind::Dummy) continue;
     Real ghosts = 0;
-    for (int b = -n; b <= n; ++b) {
-      for (int a = -n; a <= n; ++a) {
-        if (a == 0 && b == 0) continue;
-        const Real r = std::sqrt(static_cast<Real>(a * a + b * b)) * dx;
-        if (r >= rmax) continue;
-        const Real sx = s.x[i] + a * dx, sy = s.y[i] + b * dx;
-        bool occupied = false;
-        for (const Index j : nl.of(i)) {
-          const Real ex = s.x[j] - sx, ey = s.y[j] - sy;
-          if (ex * ex + ey * ey < r_empty2) {
-            occupied = true;
-            break;
-          }
-        }
-        if (!occupied) ghosts += s.m[i] * kernel.W(r);
+    for_each_lattice_offset(kernel, dx, [&](int a, int b, Real r2) {
+      const Real sx = s.x[i] + a * dx, sy = s.y[i] + b * dx;
+      for (const Index j : nl.of(i)) {
+        const Real ex = s.x[j] - sx, ey = s.y[j] - sy;
+        if (ex * ex + ey * ey < r_empty2) return;  // taken by a real particle
       }
-    }
+      ghosts += s.m[i] * kernel.W(std::sqrt(r2));
+    });
     rho[i] += ghosts;
   }
 }
