@@ -84,7 +84,7 @@ TEST(FreeSurfacePressure, AirTermCancelsTheSelfPartOfTheSymmetricGradient) {
   std::vector<Real> gx(t.s.size()), gy(t.s.size());
   pressure_gradient_over_rho(t.s, t.nl, t.kernel, t.s.p, gx, gy);
   const Real gx_below = gx[below], gy_below = gy[below];
-  add_air_ghost_gradient(t.s, t.nl, t.kernel, gx, gy);
+  add_air_ghost_gradient(t.s, t.nl, t.kernel, gx, gy, FreeSurfacePressure::AirGhost, kDx);
   EXPECT_EQ(gx[below], gx_below);
   EXPECT_EQ(gy[below], gy_below);
   Real ex = 0, ey = 0;  // sum_j m_j P_j/rho_j^2 grad_i W_ij

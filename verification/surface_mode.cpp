@@ -2,7 +2,7 @@
 # Diagnostic: the growing mode of the tank at rest (errata E-13)
 
 **Command:** `build/verification/surface_mode [--free-surface-pressure
-dirichlet_on_particles|air_ghost] [--surface-gradient-factor F]` (a few
+dirichlet_on_particles|air_ghost|air_ghost_extrapolated] [--surface-gradient-factor F]` (a few
 seconds; not a test, it prints measurements and always succeeds).
 
 The tank of `hydrostatic_tank.cpp` (0.15 m x 0.15 m, dx = 3.5 mm), from
@@ -36,6 +36,8 @@ on the air outside, the surface particles unknowns) and factor 1:
 k_tt -1973, k_ts -1442, k_st -2478, k_ss -5467 s^-2, both eigenvalues
 negative: the top two rows are stable (with factor 2: -3945, -2883, -2478,
 -5467, stable as well; the tank run says to drop the doubling, E-13).
+With `air_ghost_extrapolated` (P = 0 half a spacing above the top row)
+and factor 1: -825, -44, -1613, -4214 s^-2, largest eigenvalue -804: stable.
 */
 #include <cmath>
 #include <cstdio>

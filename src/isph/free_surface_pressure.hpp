@@ -9,7 +9,7 @@ the second row couples to it strongly through the pair force (-1596 and
 -798 s^-2), and the 2 x 2 stiffness of the top two rows has a positive
 eigenvalue: the surface layer overturns at 18 /s.
 
-The alternative, chosen by name (`method.free_surface_pressure`):
+The alternatives, chosen by name (`method.free_surface_pressure`):
 
 - `dirichlet_on_particles` (the paper's, the default): as above.
 - `air_ghost`: P = 0 is imposed on the (absent) air just outside the water,
@@ -184,7 +184,6 @@ void add_empty_site_density(const ParticleSet& s, const NeighbourList& nl,
 /// term of ghosts at P_a = P_i (1 - d_a / delta). `dx` is the lattice spacing.
 void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
                             const CubicSplineKernel2D& kernel, std::span<Real> gx,
-                            std::span<Real> gy,
-                            FreeSurfacePressure mode = FreeSurfacePressure::AirGhost, Real dx = 0);
+                            std::span<Real> gy, FreeSurfacePressure mode, Real dx);
 
 }  // namespace isph
