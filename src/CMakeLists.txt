@@ -9,6 +9,7 @@ add_library(isph
   isph/flow_diagnostics.cpp
   isph/free_surface.cpp
   isph/free_surface_pressure.cpp
+  isph/density_error_source.cpp
   isph/pressure_laplacian.cpp
   isph/poisson_solver.cpp
   isph/ppe_source.cpp

@@ -22,10 +22,13 @@ to t = 1 s, in two configurations:
   (Eq. 20), the paper's dt = 1 ms at both spacings;
 - `ghost`: P = 0 half a spacing above the surface particles by extrapolated
   air ghosts (`air_ghost_extrapolated`, gradient factor 1,
-  src/isph/free_surface_pressure.hpp), projection 2 with Shao & Lo's
-  summation-density source (Eq. 19) with the ghosts' mass on the empty
-  lattice sites, and dt = 1 ms dx / 3.5 mm (Eq. 19 at 1.75 mm and 1 ms
-  lets the bed rows blow up within 0.05 s with either surface condition).
+  src/isph/free_surface_pressure.hpp); a density feedback in both
+  projections: projection 2 with Shao & Lo's summation-density source
+  (Eq. 19), projection 1 with 2/3 of it added to Eq. (25)
+  (`method.density_correction = relaxed`, src/isph/density_error_source.hpp),
+  the surface particles' density counting the ghosts on the empty lattice
+  sites; and dt = 1 ms dx / 3.5 mm (Eq. 19 at 1.75 mm and 1 ms lets the bed
+  rows blow up within 0.05 s with either surface condition).
 
 At checkpoints we compare the pressure of the interior fluid particles with
 the hydrostatic one,
@@ -54,19 +57,19 @@ errata E-13).
 
 *Ghost configuration.* With P = 0 half a spacing above the surface
 particles the top rows are stable and the fitted zero of P(y) sits
-0.42-0.46 dx above the top row, where it is put. Projection 2 with Eq. (19)
-holds the tank for the whole second: RMS 0.45-0.47 % of rho0 g H, largest
-displacement 0.03 dx, at both spacings and with both Laplacians. The
-0.45 % is the floor of the lattice: the symmetric gradient of a linear
-pressure on the square lattice at h = 1.2 dx is 0.991 of its value (the
-cubic spline's normalisation, tests/free_surface_pressure_test.cpp reads
--9.72 for -9.81), so the equilibrium slope is 1.009 rho0 g and the RMS of
-that slope error over the column is 0.9 % / sqrt(3) = 0.52 % (a lattice
-error, not a convergence error: it does not change with dx at fixed h/dx,
-E-07). Projection 1, and projection 2 with Eq. (20) (the same source, §5),
-have no density feedback: the top rows compress (first order in dt) and
-after 0.2 s the column rearranges (2-10 dx by 0.5 s): not met, and not a
-question of the surface condition (E-13).
+0.44-0.46 dx above the top row, where it is put. With a density feedback
+both projections hold the tank for the whole second: RMS 0.45-0.47 % of
+rho0 g H, largest displacement 0.03-0.04 dx, at both spacings and with
+both Laplacians. The 0.45 % is the floor of the lattice: the symmetric
+gradient of a linear pressure on the square lattice at h = 1.2 dx is 0.991
+of its value (the cubic spline's normalisation,
+tests/free_surface_pressure_test.cpp reads -9.72 for -9.81), so the
+equilibrium slope is 1.009 rho0 g and the RMS of that slope error over the
+column is 0.9 % / sqrt(3) = 0.52 % (a lattice error, not a convergence
+error: it does not change with dx at fixed h/dx, E-07). Without the
+density term, projection 1 (and projection 2 with Eq. 20, the same source
+by §5) compresses its top rows (first order in dt) and after 0.2 s the
+column rearranges (2-10 dx by 0.5 s; E-13).
 
 ## Declared bounds (the test fails outside them)
 Paper's configuration, every combination:
@@ -84,7 +87,7 @@ Ghost configuration:
   the fitted zero within 0.25 dx of the top of the water (a quarter of the
   spacing it is put at), no particle moved more than 0.5 dx (still at its
   own lattice site), |E_d| below 1e-3;
-- projection 2 (Eq. 19), at every checkpoint to t = 1 s: the run is alive;
+- every combination, at every checkpoint to t = 1 s: the run is alive;
   RMS error below 0.6 % of rho0 g H (the 0.52 % lattice floor above, plus
   0.08 %, the offset of a level 0.035 dx off: the margin catches a surface
   condition that puts its zero a tenth of a spacing wrong); slope
@@ -92,8 +95,7 @@ Ghost configuration:
   fraction of dx").
 At t = 1 s the chapter prints the numbers against the issue's targets
 (0.5 % and 0.25 dx) and says "NOT MET" where they fail (the paper's
-configuration, and projection 1 in either); those lines report, they do
-not decide.
+configuration); those lines report, they do not decide.
 */
 #include <algorithm>
 #include <chrono>
@@ -228,6 +230,7 @@ int main(int argc, char** argv) {
         base.ppe.free_surface_pressure = FreeSurfacePressure::AirGhostExtrapolated;
         base.surface_gradient_factor = 1.0;
         base.density_source = DensitySource::ShaoLo2003;
+        base.density_correction = DensityCorrection::Relaxed;
         dt_with_dx = true;
         ghost = true;
       } else if (c != "paper") {
@@ -260,9 +263,10 @@ int main(int argc, char** argv) {
     csv << "projection,laplacian,dx,t,p_rms,p_max,slope,drift_dx,vmax,ed_max,failed\n";
   }
   int failures = 0;
-  std::printf("free-surface pressure %s, surface gradient x %g, density source (projection 2) %s\n",
+  std::printf("free-surface pressure %s, surface gradient x %g, density source (projection 2) %s, "
+              "density correction (projection 1) %s\n",
               to_string(base.ppe.free_surface_pressure), base.surface_gradient_factor,
-              to_string(base.density_source));
+              to_string(base.density_source), to_string(base.density_correction));
   std::printf("%-17s %-12s %6s %5s | %7s %7s %6s %8s %8s %8s %7s  %s\n", "projection", "laplacian", "dx[mm]",
               "t[s]", "Prms[%]", "Pmax[%]", "slope", "drift/dx", "vmax", "|Ed|max", "zero/dx", "(col,row)");
   for (const Real dx : spacings) {
@@ -315,7 +319,7 @@ int main(int argc, char** argv) {
               check(s.ed_max < 1e-3, "|E_d| below 1e-3");
             }
           }
-          if (ghost && std::string(proj) == "density_invariant") {  // Eq. (19): to 1 s
+          if (ghost) {  // with a density feedback in either projection: to 1 s
             check(!s.failed, "the run failed before 1 s");
             if (!s.failed) {
               check(s.p_rms < 0.006, "RMS pressure error below 0.6 % of rho0 g H (the lattice floor 0.52 % + 0.08 %)");

@@ -28,6 +28,8 @@ struct IsphParameters {
 
   std::string projection = "divergence_free";  ///< or "density_invariant"
   DensitySource density_source = DensitySource::AtaieAshtianiShobeyri2008;  ///< projection 2 only
+  /// Projection 1 only: the paper's Eq. (25), or with a density term (density_error_source.hpp, E-13).
+  DensityCorrection density_correction = DensityCorrection::None;
   PpeParameters ppe;
   FreeSurfaceParameters free_surface;
   Real surface_gradient_factor = 2.0;  ///< §3.5: pressure gradient doubled at the surface

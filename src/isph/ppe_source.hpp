@@ -68,6 +68,19 @@ inline constexpr NameTable<DensitySource, 2> kDensitySources{
 }
 [[nodiscard]] inline const char* to_string(DensitySource d) { return name_of(d, kDensitySources); }
 
+/// Projection 1's source: the paper's alone, or with the density term.
+enum class DensityCorrection { None, Relaxed };
+inline constexpr NameTable<DensityCorrection, 2> kDensityCorrections{
+    {{"none", DensityCorrection::None}, {"relaxed", DensityCorrection::Relaxed}}};
+[[nodiscard]] inline DensityCorrection density_correction_from_name(std::string_view name) {
+  return choose_by_name("density correction", name, kDensityCorrections);
+}
+[[nodiscard]] inline const char* to_string(DensityCorrection d) { return name_of(d, kDensityCorrections); }
+
+/// gamma of `relaxed`: the smallest spectral radius of the step's density map
+/// (density_error_source.hpp).
+inline constexpr Real kRelaxedDensityGain = 2.0 / 3.0;
+
 /// Eq. (12) with Eq. (25): b_i = div V*_i / dt, divergence by Eq. (3) with s.rho.
 void ppe_source_velocity_divergence(const ParticleSet& s, const NeighbourList& nl,
                                     const CubicSplineKernel2D& kernel, std::span<const Real> vx,

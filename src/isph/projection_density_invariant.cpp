@@ -1,8 +1,9 @@
 #include "isph/projection_density_invariant.hpp"
 
-#include "isph/ppe_source.hpp"
+#include <algorithm>
 
-#include <vector>
+#include "isph/density_error_source.hpp"
+#include "isph/ppe_source.hpp"
 
 namespace isph {
 
@@ -14,25 +15,8 @@ void DensityInvariantProjection::build_source(StepWorkspace& ws, Real dt) {
     ppe_source_density_invariant_aas2008(s, ws.neighbours(), ws.kernel(), s.vx, s.vy,
                                          p.fluid.rho0, dt, ws.source());  // Eq. (20)
   } else {
-    if (p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhostExtrapolated) {
-      // rho* with the ghosts on the empty lattice sites of a surface particle's
-      // support (free_surface_pressure.hpp): the surface row keeps a density
-      // feedback of its own (errata E-13).
-      std::vector<Real> rho_star(ws.summation_density());  // once per step, not per pair
-      add_empty_site_density(s, ws.neighbours(), ws.kernel(), p.dx, rho_star);
-      ppe_source_density_invariant_shaolo2003(rho_star, p.fluid.rho0, dt, ws.source());  // Eq. (19)
-      return;
-    }
-    ppe_source_density_invariant_shaolo2003(ws.summation_density(), p.fluid.rho0, dt,
-                                            ws.source());  // Eq. (19)
-    if (p.ppe.free_surface_pressure == FreeSurfacePressure::AirGhost) {
-      // With air ghosts (free_surface_pressure.hpp) the empty part of a surface
-      // particle's support is filled at the rest state, so its completed
-      // rho* is the lattice density: no source of its own (errata E-13).
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.free_surface[i]) ws.source()[i] = 0;
-      }
-    }
+    std::fill(ws.source().begin(), ws.source().end(), 0.0);
+    add_density_error_source(ws, dt, 1.0, ws.source());  // Eq. (19), surface as the condition says
   }
 }
 

@@ -1,5 +1,6 @@
 #include "isph/projection_divergence_free.hpp"
 
+#include "isph/density_error_source.hpp"
 #include "isph/ppe_source.hpp"
 
 namespace isph {
@@ -8,6 +9,9 @@ void DivergenceFreeProjection::build_source(StepWorkspace& ws, Real dt) {
   auto& s = ws.particles();
   ws.source().resize(s.size());
   ppe_source_velocity_divergence(s, ws.neighbours(), ws.kernel(), s.vx, s.vy, dt, ws.source());  // Eq. (25)
+  if (ws.parameters().density_correction == DensityCorrection::Relaxed) {
+    add_density_error_source(ws, dt, kRelaxedDensityGain, ws.source());  // + (2/3) Eq. (19), E-13
+  }
 }
 
 namespace {

@@ -61,6 +61,10 @@ const std::vector<Key>& keys() {
       {"method.pressure_laplacian", "shao_lo_2003", "-", Kind::Text, "shao_lo_2003 (Eq. 27) or lee_2008 (Eq. 28)"},
       {"method.density_source", "ataie_ashtiani_shobeyri_2008", "-", Kind::Text,
        "projection 2's source: ataie_ashtiani_shobeyri_2008 (Eq. 20) or shao_lo_2003 (Eq. 19)"},
+      {"method.density_correction", "none", "-", Kind::Text,
+       "projection 1's source: none (Eq. 25, the paper's) or relaxed (+ 2/3 of Eq. 19, E-13)"},
+      {"method.density_correction", "none", "-", Kind::Text,
+       "projection 1's source: none (Eq. 25, the paper's) or relaxed (+ 2/3 of Eq. 19, E-13)"},
       {"method.free_surface", "density", "-", Kind::Text, "density (rho <= beta rho0) or position_divergence"},
       {"method.beta", 0.99, "-", Kind::Positive, "free-surface threshold beta (§3.5)"},
       {"method.position_divergence_threshold", 1.5, "-", Kind::Positive, "div r threshold of position_divergence"},
@@ -205,6 +209,7 @@ void validate(const Scene& s, const Reporter& r) {
   }
   check_name(r, "method.pressure_laplacian", s.text("method.pressure_laplacian"), pressure_laplacian_from_name);
   check_name(r, "method.density_source", s.text("method.density_source"), density_source_from_name);
+  check_name(r, "method.density_correction", s.text("method.density_correction"), density_correction_from_name);
   check_name(r, "method.free_surface", s.text("method.free_surface"), free_surface_criterion_from_name);
   check_name(r, "walls.repulsion_from", s.text("walls.repulsion_from"), repulsion_from_name);
   check_name(r, "method.free_surface_pressure", s.text("method.free_surface_pressure"), free_surface_pressure_from_name);
@@ -299,6 +304,7 @@ SceneSetup build_setup(const Scene& s) {
   p.eta_over_h = s.number("numerics.eta_over_h");
   p.projection = s.text("method.projection");
   p.density_source = density_source_from_name(s.text("method.density_source"));
+  p.density_correction = density_correction_from_name(s.text("method.density_correction"));
   p.ppe.laplacian = pressure_laplacian_from_name(s.text("method.pressure_laplacian"));
   p.ppe.preconditioner = ppe_preconditioner_from_name(s.text("solver.preconditioner"));
   p.ppe.tolerance = s.number("solver.tolerance");
