@@ -8,6 +8,7 @@ add_executable(isph_unit_tests
   boundaries_test.cpp
   free_surface_test.cpp
   free_surface_pressure_test.cpp
+  density_error_source_test.cpp
   pressure_laplacian_test.cpp
   poisson_solver_test.cpp
   projection_equivalence_test.cpp

@@ -34,6 +34,6 @@ do for [fmt in "png svg"] {
   plot dir.'/far_slope.csv' using 1:2 with linespoints ls 1 title 'ISPH, density criterion (the paper)', \
        dir.'/far_slope_position_divergence.csv' using 1:2 with linespoints ls 3 title 'ISPH, position-divergence criterion', \
        dir.'/far_slope_air_ghost.csv' using 1:2 with linespoints ls 4 title 'ISPH, P = 0 on the air (air\_ghost)', \
-       dir.'/far_slope_air_ghost_extrapolated.csv' using 1:2 with linespoints ls 5 title 'ISPH, P = 0 at the top of the water (air\_ghost\_extrapolated)', \
+       dir.'/far_slope_ghost.csv' using 1:2 with linespoints ls 5 title 'ISPH, extrapolated ghosts + relaxed density term (holds a tank at rest)', \
        dir.'/far_slope.csv' using 1:3 with linespoints ls 2 title '1 + a_y/g from the level'
 }

@@ -35,13 +35,15 @@ const Run& gate_air_ghost_run(Context& ctx) {
                  {kGateEvery10ms[0], "method.free_surface_pressure=air_ghost", "method.surface_gradient_factor=1"});
 }
 
-// The gate with P = 0 half a spacing above the surface particles, by air
-// ghosts extrapolated from the water (air_ghost_extrapolated, errata E-13):
-// the surface condition that holds the tank at rest, shown beside the paper's.
-const Run& gate_ghost_extrapolated_run(Context& ctx) {
-  return ctx.run("gate_air_ghost_extrapolated", "gate.json",
+// The gate in the configuration that holds the tank at rest for 1 s
+// (verification/hydrostatic_tank.cpp --configuration ghost, errata E-13):
+// P = 0 half a spacing above the surface particles by extrapolated air
+// ghosts, and projection 1 with the relaxed density term; not the paper's,
+// shown beside it.
+const Run& gate_ghost_run(Context& ctx) {
+  return ctx.run("gate_ghost", "gate.json",
                  {kGateEvery10ms[0], "method.free_surface_pressure=air_ghost_extrapolated",
-                  "method.surface_gradient_factor=1"});
+                  "method.surface_gradient_factor=1", "method.density_correction=relaxed"});
 }
 
 // Index of the output at time t (to half a step), or throw naming the run.
@@ -165,9 +167,9 @@ void table2(Context& ctx) {
                        profile_rms_difference(read_surface_csv(ghost.surface_csv(output_at(ghost, t)).string()),
                                               read_surface_csv(vof_surface(ctx, "gate", "1.25mm", t).string())));
     }
-    const Run& extrapolated = gate_ghost_extrapolated_run(ctx);
+    const Run& extrapolated = gate_ghost_run(ctx);
     if (has_output(extrapolated, t)) {
-      ctx.book->record("table2", "rms_air_ghost_extrapolated_" + time_tag(t),
+      ctx.book->record("table2", "rms_ghost_" + time_tag(t),
                        profile_rms_difference(
                            read_surface_csv(extrapolated.surface_csv(output_at(extrapolated, t)).string()),
                            read_surface_csv(vof_surface(ctx, "gate", "1.25mm", t).string())));
@@ -379,8 +381,7 @@ void fig7(Context& ctx) {
   const Series paper_criterion = slope_series(r, dir / "far_slope.csv");
   const Series position_divergence = slope_series(alt, dir / "far_slope_position_divergence.csv");
   const Series air_ghost = slope_series(gate_air_ghost_run(ctx), dir / "far_slope_air_ghost.csv");
-  const Series extrapolated =
-      slope_series(gate_ghost_extrapolated_run(ctx), dir / "far_slope_air_ghost_extrapolated.csv");
+  const Series extrapolated = slope_series(gate_ghost_run(ctx), dir / "far_slope_ghost.csv");
   // The paper's ordering (far more hydrostatic than at the gate) once the
   // step's pressure is steady: the air_ghost run.
   for (const double t : {0.10, 0.14}) {
@@ -396,7 +397,7 @@ void fig7(Context& ctx) {
   ctx.book->record("fig7", "far_slope_rms_error", paper_criterion.rms_error);
   ctx.book->record("fig7", "far_slope_rms_error_position_divergence", position_divergence.rms_error);
   ctx.book->record("fig7", "far_slope_rms_error_air_ghost", air_ghost.rms_error);
-  ctx.book->record("fig7", "far_slope_rms_error_air_ghost_extrapolated", extrapolated.rms_error);
+  ctx.book->record("fig7", "far_slope_rms_error_ghost", extrapolated.rms_error);
 }
 
 // ------------------------------------------------------------ Figs. 8, 9
