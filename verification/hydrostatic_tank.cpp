@@ -10,8 +10,8 @@ simplest state the gate flow of §6.1 starts from.
 to measure the alternatives of errata E-13; the ctests run the two
 configurations, `verification.hydrostatic_tank` and
 `verification.hydrostatic_tank_ghost`).
-**Runtime:** paper 2-4 min, ghost 5-9 min on one core (`--quick`: dx = 3.5 mm
-only, under a minute).
+**Runtime:** paper about 3 min, ghost about 5 min on one core (`--quick`:
+dx = 3.5 mm only, under a minute).
 
 Water 0.15 m deep at rest in a tank 0.15 m wide (the water block of §6.1),
 at dx = 3.5 mm and 1.75 mm, for both projections and both Laplacians, run
@@ -57,7 +57,7 @@ errata E-13).
 
 *Ghost configuration.* With P = 0 half a spacing above the surface
 particles the top rows are stable and the fitted zero of P(y) sits
-0.44-0.46 dx above the top row, where it is put. With a density feedback
+0.44-0.46 dx above the top row (it is put at 0.5 dx). With a density feedback
 both projections hold the tank for the whole second: RMS 0.45-0.47 % of
 rho0 g H, largest displacement 0.03-0.04 dx, at both spacings and with
 both Laplacians. The 0.45 % is the floor of the lattice: the symmetric

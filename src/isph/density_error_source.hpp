@@ -37,8 +37,8 @@ d_{n+1})/2 from Eq. (15): the map
 
 with trace 1 - 3 gamma/2 and determinant -gamma/2. It is stable for
 0 < gamma < 1 (an eigenvalue -1 at gamma = 1: the full correction of
-Eq. 19 on top of Eq. 25 rings undamped, measured: 10-84 % RMS at 0.05 s in
-the tank) and its spectral radius is smallest, 1/sqrt(3) = 0.58 per step, at
+Eq. 19 on top of Eq. 25 rings undamped, measured with the gain changed:
+10-84 % RMS at 0.05 s in the tank) and its spectral radius is smallest, 1/sqrt(3) = 0.58 per step, at
 gamma = 2/3, where the trace vanishes. `relaxed` uses gamma = 2/3.
 */
 #pragma once
