@@ -18,11 +18,16 @@ using testing::TankState;
 // The tank at rest on its lattice (no jitter), neighbours, densities and
 // surface flags at r_t, under the given surface condition.
 struct RestingTank {
-  TankState t{1, 0.0};
+  TankState t;
   StepWorkspace ws;
-  explicit RestingTank(FreeSurfacePressure surface) : ws((t.params.ppe.free_surface_pressure = surface, t.params), t.s, t.map) {
+  explicit RestingTank(FreeSurfacePressure surface) : t(lattice_with(surface)), ws(t.params, t.s, t.map) {
     ws.search_and_density();
     ws.flag_free_surface();
+  }
+  static TankState lattice_with(FreeSurfacePressure surface) {
+    TankState state(1, 0.0);
+    state.params.ppe.free_surface_pressure = surface;
+    return state;
   }
 };
 

@@ -82,17 +82,13 @@ Paper's configuration, every combination:
   - no fluid particle has moved more than 1 dx (the corner disturbance is
     growing by then: 0.04 to 0.47 dx measured);
   - |E_d| (continuity form, interior) has stayed below 1e-3.
-Ghost configuration:
-- every combination, at 0.05 s and 0.1 s: slope within 5 %, RMS below 1 %,
-  the fitted zero within 0.25 dx of the top of the water (a quarter of the
-  spacing it is put at), no particle moved more than 0.5 dx (still at its
-  own lattice site), |E_d| below 1e-3;
-- every combination, at every checkpoint to t = 1 s: the run is alive;
-  RMS error below 0.6 % of rho0 g H (the 0.52 % lattice floor above, plus
-  0.08 %, the offset of a level 0.035 dx off: the margin catches a surface
-  condition that puts its zero a tenth of a spacing wrong); slope
-  within 2 %; no particle moved more than 0.25 dx (the issue's "small
-  fraction of dx").
+Ghost configuration, every combination, at every checkpoint to t = 1 s:
+the run is alive; RMS error below 0.6 % of rho0 g H (the 0.52 % lattice
+floor above, plus 0.08 %, the offset of a level 0.035 dx off: the margin
+catches a surface condition that puts its zero a tenth of a spacing
+wrong); slope within 2 % of -rho0 g; the fitted zero within 0.25 dx of the
+top of the water (a quarter of the spacing it is put at); no particle moved
+more than 0.25 dx (the issue's "small fraction of dx"); |E_d| below 1e-3.
 At t = 1 s the chapter prints the numbers against the issue's targets
 (0.5 % and 0.25 dx) and says "NOT MET" where they fail (the paper's
 configuration); those lines report, they do not decide.
@@ -173,6 +169,7 @@ Snapshot measure(const Simulation& sim, const ParticleSet& initial, Real y_s, Re
 
 Run run(const std::string& projection, const std::string& laplacian, Real dx,
         const std::vector<Real>& checkpoints, const IsphParameters& base, bool dt_with_dx) {
+  // dt_with_dx: dt = base dt x dx / 3.5 mm (the ghost configuration)
   IsphParameters p = base;
   p.dx = dx;
   if (dt_with_dx) p.time.dt_fixed = base.time.dt_fixed * dx / 0.0035;
@@ -218,7 +215,7 @@ Run run(const std::string& projection, const std::string& laplacian, Real dx,
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows line by line under ctest
-  bool quick = false, dt_with_dx = false, ghost = false;
+  bool quick = false, ghost = false;
   std::string csv_path;
   IsphParameters base;
   for (int a = 1; a < argc; ++a) {
@@ -231,7 +228,6 @@ int main(int argc, char** argv) {
         base.surface_gradient_factor = 1.0;
         base.density_source = DensitySource::ShaoLo2003;
         base.density_correction = DensityCorrection::Relaxed;
-        dt_with_dx = true;
         ghost = true;
       } else if (c != "paper") {
         std::fprintf(stderr, "%s: --configuration must be paper or ghost, not '%s'\n", argv[0], c.c_str());
@@ -272,7 +268,7 @@ int main(int argc, char** argv) {
   for (const Real dx : spacings) {
     for (const char* proj : {"divergence_free", "density_invariant"}) {
       for (const char* lap : {"shao_lo_2003", "lee_2008"}) {
-        const Run r = run(proj, lap, dx, checkpoints, base, dt_with_dx);
+        const Run r = run(proj, lap, dx, checkpoints, base, /*dt_with_dx=*/ghost);
         for (const auto& s : r.snaps) {
           if (s.failed) {
             std::printf("%-17s %-12s %6.2f %5.2f | run failed: %s\n", proj, lap, dx * 1e3, s.t,
@@ -293,7 +289,6 @@ int main(int argc, char** argv) {
               ++failures;
             }
           };
-          const bool early = std::abs(s.t - 0.05) < 1e-9 || std::abs(s.t - 0.1) < 1e-9;
           if (!ghost && std::abs(s.t - 0.05) < 1e-9) {  // the paper's: declared bounds at t = 0.05 s
             check(!s.failed, "the run failed before 0.05 s");
             check(s.failed || s.drift < 0.25, "no particle moved more than 0.25 dx");
@@ -309,22 +304,14 @@ int main(int argc, char** argv) {
               check(s.ed_max < 1e-3, "|E_d| below 1e-3");
             }
           }
-          if (ghost && early) {  // ghost configuration, every combination, 0.05 and 0.1 s
-            check(!s.failed, "the run failed before 0.1 s");
-            if (!s.failed) {
-              check(s.slope > 0.95 && s.slope < 1.05, "pressure slope within 5 % of -rho0 g");
-              check(s.p_rms < 0.01, "RMS pressure error below 1 % of rho0 g H");
-              check(std::abs(s.zero_dx - 0.5) < 0.25, "fitted P(y) = 0 within 0.25 dx of the top of the water");
-              check(s.drift < 0.5, "no particle moved more than 0.5 dx");
-              check(s.ed_max < 1e-3, "|E_d| below 1e-3");
-            }
-          }
-          if (ghost) {  // with a density feedback in either projection: to 1 s
+          if (ghost) {  // the ghost configuration: declared bounds at every checkpoint to 1 s
             check(!s.failed, "the run failed before 1 s");
             if (!s.failed) {
               check(s.p_rms < 0.006, "RMS pressure error below 0.6 % of rho0 g H (the lattice floor 0.52 % + 0.08 %)");
               check(std::abs(s.slope - 1) < 0.02, "pressure slope within 2 % of -rho0 g");
+              check(std::abs(s.zero_dx - 0.5) < 0.25, "fitted P(y) = 0 within 0.25 dx of the top of the water");
               check(s.drift < 0.25, "no particle moved more than 0.25 dx");
+              check(s.ed_max < 1e-3, "|E_d| below 1e-3");
             }
           }
           if (std::abs(s.t - 1.0) < 1e-9 && !s.failed) {

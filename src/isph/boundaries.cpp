@@ -144,6 +144,18 @@ void pressure_gradient_with_walls(const ParticleSet& s, const NeighbourList& nl,
       gx_out, gy_out);
 }
 
+namespace {
+// [Monaghan1994, Eq. (3.4)]: |a| = D [(r0/r)^p1 - (r0/r)^p2] / r at distance
+// r < r0 from the wall, capped so that one step does not carry the particle
+// past r0 (E-08); at or behind the wall (r <= 0, wall lines only) the cap.
+Real capped_repulsion(const WallRepulsion& rep, Real r0, Real r, Real dt) {
+  const Real cap = (r0 - r) / (dt * dt);
+  if (r <= 0) return cap;
+  const Real q = r0 / r;
+  return std::min(rep.D * (std::pow(q, rep.p1) - std::pow(q, rep.p2)) / r, cap);
+}
+}  // namespace
+
 void add_wall_repulsion(const ParticleSet& s, const NeighbourList& nl, const WallRepulsion& rep,
                         Real dx, Real dt, std::span<Real> ax, std::span<Real> ay) {
   const Real r0 = rep.r0_over_dx * dx;
@@ -157,10 +169,8 @@ void add_wall_repulsion(const ParticleSet& s, const NeighbourList& nl, const Wal
       const Real dx_ij = s.x[i] - s.x[j], dy_ij = s.y[i] - s.y[j];
       const Real r2 = dx_ij * dx_ij + dy_ij * dy_ij;
       if (r2 >= r0 * r0 || r2 <= 0.0) continue;
-      const Real r = std::sqrt(r2), q = r0 / r;
-      // [Monaghan1994, Eq. (3.4)]: |a| = D [(r0/r)^p1 - (r0/r)^p2] / r, along r_ij / r
-      const Real a = std::min(rep.D * (std::pow(q, rep.p1) - std::pow(q, rep.p2)) / r,
-                              (r0 - r) / (dt * dt));  // E-08: no overshoot past r0
+      const Real r = std::sqrt(r2);
+      const Real a = capped_repulsion(rep, r0, r, dt);  // along r_ij / r
       ax[i] += a * dx_ij / r;
       ay[i] += a * dy_ij / r;
     }
@@ -192,12 +202,7 @@ void add_wall_line_repulsion(const ParticleSet& s, const BoundaryMap& map, const
         nx = k == 0 ? -1.0 : k == 1 ? 1.0 : 0.0;
         ny = k == 2 ? -1.0 : k == 3 ? 1.0 : 0.0;
       }
-      const Real cap = (r0 - d) / (dt * dt);  // E-08: no overshoot past r0
-      Real a = cap;
-      if (d > 0) {
-        const Real q = r0 / d;
-        a = std::min(rep.D * (std::pow(q, rep.p1) - std::pow(q, rep.p2)) / d, cap);  // [Monaghan1994, Eq. (3.4)]
-      }
+      const Real a = capped_repulsion(rep, r0, d, dt);  // along the outward normal
       ax[i] += a * nx;
       ay[i] += a * ny;
     }

@@ -70,8 +70,8 @@ void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
     const auto i = static_cast<std::size_t>(ii);
     if (!s.free_surface[i] || s.kind[i] == ParticleKind::Dummy) continue;
     // T0 = sum_j m_j grad_i W_ij and B = sum_j m_j grad_i W_ij (r_j - r_i)^T
-    // over the real neighbours
-    Real sx = 0, sy = 0, bxx = 0, bxy = 0, byx = 0, byy = 0;
+    // (symmetric) over the real neighbours
+    Real sx = 0, sy = 0, bxx = 0, bxy = 0, byy = 0;
     for (const Index j : nl.of(i)) {
       const Real rx = s.x[i] - s.x[j], ry = s.y[i] - s.y[j];
       const Real F = kernel.dWdr_over_r(std::sqrt(rx * rx + ry * ry));
@@ -79,7 +79,6 @@ void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
       sy += s.m[j] * F * ry;
       bxx -= s.m[j] * F * rx * rx;
       bxy -= s.m[j] * F * rx * ry;
-      byx -= s.m[j] * F * ry * rx;
       byy -= s.m[j] * F * ry * ry;
     }
     const Real c = s.p[i] / (s.rho[i] * s.rho[i]);
@@ -95,7 +94,7 @@ void add_air_ghost_gradient(const ParticleSet& s, const NeighbourList& nl,
     if (t0 <= 0) continue;  // a full, symmetric support: no air to see
     const Real nx = -sx / t0, ny = -sy / t0, mq = s.m[i] * q_full;
     gx[i] += c * (-2 * sx - (mq * nx - (bxx * nx + bxy * ny)) / delta);
-    gy[i] += c * (-2 * sy - (mq * ny - (byx * nx + byy * ny)) / delta);
+    gy[i] += c * (-2 * sy - (mq * ny - (bxy * nx + byy * ny)) / delta);
   }
 }
 
