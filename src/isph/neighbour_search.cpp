@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace isph {
 
 namespace {
@@ -118,25 +120,37 @@ void CellLinkedList::visit_neighbours(std::size_t i, std::span<const Real> x,
 }
 
 void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Real> y,
-                                     NeighbourList& out) const {
+                                     NeighbourList& out, std::size_t listed) const {
   const std::size_t n = x.size();
   if (n != cell_of_.size()) {
     throw std::logic_error("CellLinkedList::find_neighbours: call build() on these particles first");
   }
-  const auto count = static_cast<std::ptrdiff_t>(n);
+  const std::size_t m = std::min(listed, n);
   out.offset.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < count; ++i) {
-    Index c = 0;
-    visit_neighbours(static_cast<std::size_t>(i), x, y, [&c](Index) { ++c; });
-    out.offset[static_cast<std::size_t>(i)] = c;
-  }
-  counts_to_offsets(out.offset);
-  out.index.resize(out.offset[n]);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < count; ++i) {
-    Index* dst = out.index.data() + out.offset[static_cast<std::size_t>(i)];
-    visit_neighbours(static_cast<std::size_t>(i), x, y, [&dst](Index j) { *dst++ = j; });
+  scratch_.resize(static_cast<std::size_t>(std::max(omp_get_max_threads(), 1)));
+  // One distance test per candidate pair: each thread fills its own block of
+  // particles into a buffer of its own, then the blocks are copied into place.
+  // The result is the same list, in the same order, as a count-then-fill of
+  // two passes, at half the distance tests.
+#pragma omp parallel
+  {
+    std::vector<Index>& mine = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+    const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = m * t / threads, end = m * (t + 1) / threads;
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before = mine.size();
+      visit_neighbours(i, x, y, [&mine](Index j) { mine.push_back(j); });
+      out.offset[i] = static_cast<Index>(mine.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      counts_to_offsets(out.offset);
+      out.index.resize(out.offset[n]);
+    }
+    if (end > begin) std::copy(mine.begin(), mine.end(), out.index.begin() + out.offset[begin]);
   }
 }
 

@@ -60,9 +60,12 @@ class CellLinkedList {
   /// that the grid would not fit in memory (the symptom of a blown-up run).
   void build(std::span<const Real> x, std::span<const Real> y);
 
-  /// All neighbour pairs of the particles given to build(), O(N).
-  void find_neighbours(std::span<const Real> x, std::span<const Real> y,
-                       NeighbourList& out) const;
+  /// All neighbour pairs of the particles given to build(), O(N). Only the
+  /// particles i < `listed` get a list (the others an empty one), though all
+  /// are found as neighbours: the dummies, laid last, are read by their
+  /// neighbours but read nobody (StepWorkspace::search_and_density).
+  void find_neighbours(std::span<const Real> x, std::span<const Real> y, NeighbourList& out,
+                       std::size_t listed = static_cast<std::size_t>(-1)) const;
 
   [[nodiscard]] Real support_radius() const { return support_; }
   [[nodiscard]] Real cell_size() const { return cell_; }
@@ -92,6 +95,9 @@ class CellLinkedList {
   std::vector<Index> cell_start_;  // ncells + 1
   std::vector<Index> sorted_;      // particle indices ordered by cell
   std::vector<Index> cell_of_;     // flat cell index of each particle
+  // One neighbour buffer per thread, kept between calls (no allocation per
+  // step); find_neighbours is therefore not safe to call concurrently.
+  mutable std::vector<std::vector<Index>> scratch_;
 };
 
 /// O(N^2) reference: test every pair. For tests and the benchmark baseline.

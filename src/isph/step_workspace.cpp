@@ -20,7 +20,7 @@ void resize_all(std::size_t n, V&... v) {
 void StepWorkspace::search_and_density() {
   auto t0 = Clock::now();
   cells_.build(s_.x, s_.y);
-  cells_.find_neighbours(s_.x, s_.y, nl_);
+  cells_.find_neighbours(s_.x, s_.y, nl_, first_dummy());
   timings.search += since(t0);
   t0 = Clock::now();
   rho_sum_.resize(s_.size());
@@ -29,6 +29,19 @@ void StepWorkspace::search_and_density() {
     s_.rho[i] = s_.kind[i] == ParticleKind::Fluid ? rho_sum_[i] : params_.fluid.rho0;  // errata E-11
   }
   timings.density += since(t0);
+}
+
+std::size_t StepWorkspace::first_dummy() const {
+  // Dummies are laid last (lay_particles) and stay last (remove_fluid_particles
+  // keeps the order); their neighbour list is read by nobody: their density is
+  // rho0, their pressure their wall's, and they have no PPE row. Checked here,
+  // O(N), so that a set laid otherwise still gets every list it needs.
+  std::size_t first = s_.size();
+  while (first > 0 && s_.kind[first - 1] == ParticleKind::Dummy) --first;
+  for (std::size_t i = 0; i < first; ++i) {
+    if (s_.kind[i] == ParticleKind::Dummy) return s_.size();  // not laid dummies-last: list all
+  }
+  return first;
 }
 
 void StepWorkspace::body_and_viscous_acceleration(Real dt) {

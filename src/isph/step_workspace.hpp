@@ -84,6 +84,8 @@ class StepWorkspace {
 
  private:
   using Clock = std::chrono::steady_clock;
+  /// Particles [first_dummy(), N) are dummies: they need no neighbour list.
+  [[nodiscard]] std::size_t first_dummy() const;
   static double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
   }
