@@ -22,6 +22,34 @@ add_library(isph
 target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE isph_flags)
 
+# Optional PPE backend: hypre's BoomerAMG (isph/ppe_solver_hypre.hpp), from
+# Debian's libhypre-dev, which is built on OpenMPI. On when hypre and MPI are
+# found, except in the sanitizer build, where OpenMPI's allocations at exit
+# are reported by LeakSanitizer (switch it on there with LSAN_OPTIONS, see
+# tests/lsan_openmpi.supp).
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
+find_library(HYPRE_LIBRARY NAMES HYPRE)
+set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only, not OpenMPI's deprecated C++ bindings
+find_package(MPI COMPONENTS CXX QUIET)
+if(HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_CXX_FOUND AND NOT ISPH_SANITIZE)
+  set(_hypre_default ON)
+else()
+  set(_hypre_default OFF)
+endif()
+option(ISPH_WITH_HYPRE "Build the hypre BoomerAMG backend of the PPE" ${_hypre_default})
+if(ISPH_WITH_HYPRE)
+  if(NOT (HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_CXX_FOUND))
+    message(FATAL_ERROR "ISPH_WITH_HYPRE=ON but hypre or MPI was not found (apt-get install libhypre-dev)")
+  endif()
+  message(STATUS "hypre backend: on (${HYPRE_LIBRARY})")
+  target_sources(isph PRIVATE isph/ppe_solver_hypre.cpp)
+  target_include_directories(isph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+  target_link_libraries(isph PUBLIC ${HYPRE_LIBRARY} MPI::MPI_CXX)
+  target_compile_definitions(isph PUBLIC ISPH_HAVE_HYPRE=1)
+else()
+  message(STATUS "hypre backend: off (libhypre-dev not found, or the sanitizer build)")
+endif()
+
 add_executable(isph-demo cli/demo.cpp)
 target_link_libraries(isph-demo PRIVATE isph isph_flags)
 

@@ -18,6 +18,9 @@ add_executable(isph_unit_tests
   vof_reference_test.cpp
 )
 target_link_libraries(isph_unit_tests PRIVATE isph isph_flags GTest::gtest_main)
+if(ISPH_WITH_HYPRE)  # the BoomerAMG backend (src/CMakeLists.txt)
+  target_sources(isph_unit_tests PRIVATE ppe_solver_hypre_test.cpp)
+endif()
 target_compile_definitions(isph_unit_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isph_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
                      DISCOVERY_TIMEOUT 60)

@@ -55,3 +55,9 @@ add_custom_target(vof-references
           ${CMAKE_CURRENT_SOURCE_DIR}/vof/regenerate_references.sh
   DEPENDS vof_case isph_cli USES_TERMINAL
   COMMENT "Regenerating the VOF references with interFoam (about 10 minutes)")
+
+# PPE solvers: Eigen BiCGSTAB + Jacobi against hypre BoomerAMG (prints, decides nothing).
+if(ISPH_WITH_HYPRE)
+  add_executable(ppe_solver_benchmark benchmarks/ppe_solver_benchmark.cpp)
+  target_link_libraries(ppe_solver_benchmark PRIVATE isph isph_flags)
+endif()
