@@ -11,6 +11,7 @@ add_library(isph
   isph/free_surface_pressure.cpp
   isph/density_error_source.cpp
   isph/pressure_laplacian.cpp
+  isph/ppe_multigrid.cpp
   isph/poisson_solver.cpp
   isph/ppe_source.cpp
   isph/error_index.cpp
@@ -23,21 +24,21 @@ target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE isph_flags)
 
 # Optional PPE backend: hypre's BoomerAMG (isph/ppe_solver_hypre.hpp), from
-# Debian's libhypre-dev, which is built on OpenMPI. On when hypre and MPI are
-# found, except in the sanitizer build, where OpenMPI's allocations at exit
-# are reported by LeakSanitizer (switch it on there with LSAN_OPTIONS, see
-# tests/lsan_openmpi.supp).
+# Debian's libhypre-dev, which is built on OpenMPI. Off by default: the
+# suite's own smoothed-aggregation multigrid (isph/ppe_multigrid.hpp) needs
+# the same iterations and time on the suite's PPE at 2e3-1e5 unknowns
+# (verification/benchmarks/ppe_solver_benchmark.cpp), uses OpenMP where
+# hypre's Debian build is serial, and needs no MPI. Switch it on
+# (apt-get install libhypre-dev; -DISPH_WITH_HYPRE=ON) to run that
+# comparison. Not in the sanitizer build: OpenMPI's allocations at exit are
+# reported by LeakSanitizer (see tests/lsan_openmpi.supp).
 find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
 find_library(HYPRE_LIBRARY NAMES HYPRE)
 set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only, not OpenMPI's deprecated C++ bindings
-find_package(MPI COMPONENTS CXX QUIET)
-if(HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_CXX_FOUND AND NOT ISPH_SANITIZE)
-  set(_hypre_default ON)
-else()
-  set(_hypre_default OFF)
-endif()
+set(_hypre_default OFF)
 option(ISPH_WITH_HYPRE "Build the hypre BoomerAMG backend of the PPE" ${_hypre_default})
 if(ISPH_WITH_HYPRE)
+  find_package(MPI COMPONENTS CXX)
   if(NOT (HYPRE_INCLUDE_DIR AND HYPRE_LIBRARY AND MPI_CXX_FOUND))
     message(FATAL_ERROR "ISPH_WITH_HYPRE=ON but hypre or MPI was not found (apt-get install libhypre-dev)")
   endif()
@@ -47,7 +48,7 @@ if(ISPH_WITH_HYPRE)
   target_link_libraries(isph PUBLIC ${HYPRE_LIBRARY} MPI::MPI_CXX)
   target_compile_definitions(isph PUBLIC ISPH_HAVE_HYPRE=1)
 else()
-  message(STATUS "hypre backend: off (libhypre-dev not found, or the sanitizer build)")
+  message(STATUS "hypre backend: off (-DISPH_WITH_HYPRE=ON to build it)")
 endif()
 
 add_executable(isph-demo cli/demo.cpp)

@@ -11,6 +11,7 @@ add_executable(isph_unit_tests
   density_error_source_test.cpp
   pressure_laplacian_test.cpp
   poisson_solver_test.cpp
+  ppe_multigrid_test.cpp
   projection_equivalence_test.cpp
   error_index_test.cpp
   simulation_test.cpp

@@ -20,6 +20,9 @@ struct TankState {
   BoundaryMap map;
 
   TankState(unsigned seed, Real jitter, Real dt = 1e-3) {
+    // The tests compare solves "to solver tolerance" (Sec. 5's identities):
+    // tighter than the production default of 1e-6.
+    params.ppe.tolerance = 1e-9;
     const LatticeGeometry g = tank_geometry(0.07, 0.049, 0.06, params.dx);
     map = lay_particles(g, params.fluid, s);
     std::mt19937_64 rng(seed);

@@ -56,8 +56,7 @@ add_custom_target(vof-references
   DEPENDS vof_case isph_cli USES_TERMINAL
   COMMENT "Regenerating the VOF references with interFoam (about 10 minutes)")
 
-# PPE solvers: Eigen BiCGSTAB + Jacobi against hypre BoomerAMG (prints, decides nothing).
-if(ISPH_WITH_HYPRE)
-  add_executable(ppe_solver_benchmark benchmarks/ppe_solver_benchmark.cpp)
-  target_link_libraries(ppe_solver_benchmark PRIVATE isph isph_flags)
-endif()
+# PPE solvers: BiCGSTAB + Jacobi against multigrid, ours and (with
+# ISPH_WITH_HYPRE) hypre's BoomerAMG (prints, decides nothing).
+add_executable(ppe_solver_benchmark benchmarks/ppe_solver_benchmark.cpp)
+target_link_libraries(ppe_solver_benchmark PRIVATE isph isph_flags)

@@ -189,19 +189,35 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
   if (rows > 0 && b_.norm() == 0.0) {
     x_.setZero();
   } else if (rows > 0) {
-    auto run = [&](auto& solver) {
-      solver.setTolerance(params.tolerance);
-      solver.setMaxIterations(params.max_iterations);
-      solver.compute(A_);
-      x_ = solver.solveWithGuess(b_, x_);
-      report.iterations = static_cast<int>(solver.iterations());
-      report.residual = solver.error();
-      return solver.info();
-    };
-    const Eigen::ComputationInfo info = params.preconditioner == PpePreconditioner::Diagonal
-                                            ? run(bicgstab_jacobi_)
-                                            : run(bicgstab_ilut_);
-    if (info != Eigen::Success || !(report.residual <= params.tolerance) || !x_.allFinite()) {
+    bool ok = true;
+    switch (params.preconditioner) {
+      case PpePreconditioner::Diagonal:
+      case PpePreconditioner::Multigrid: {
+        KrylovReport k;
+        if (params.preconditioner == PpePreconditioner::Diagonal) {
+          jacobi_.setup(A_);
+          k = bicgstab(A_, b_, x_, jacobi_, params.tolerance, params.max_iterations);
+        } else {
+          amg_.setup(A_);
+          k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations);
+        }
+        report.iterations = k.iterations;
+        report.residual = k.residual;
+        ok = k.converged;
+        break;
+      }
+      case PpePreconditioner::IncompleteLUT: {
+        bicgstab_ilut_.setTolerance(params.tolerance);
+        bicgstab_ilut_.setMaxIterations(params.max_iterations);
+        bicgstab_ilut_.compute(A_);
+        x_ = bicgstab_ilut_.solveWithGuess(b_, x_);
+        report.iterations = static_cast<int>(bicgstab_ilut_.iterations());
+        report.residual = (b_ - A_ * x_).norm() / b_.norm();  // the true residual
+        ok = bicgstab_ilut_.info() == Eigen::Success;
+        break;
+      }
+    }
+    if (!ok || !(report.residual <= params.tolerance) || !x_.allFinite()) {
       std::ostringstream msg;
       msg << "PPE did not converge: relative residual " << report.residual << " after "
           << report.iterations << " BiCGSTAB iterations (tolerance " << params.tolerance

@@ -48,13 +48,21 @@ matrix invertible):
 #include "isph/named_choice.hpp"
 #include "isph/neighbour_search.hpp"
 #include "isph/particles.hpp"
+#include "isph/ppe_krylov.hpp"
+#include "isph/ppe_multigrid.hpp"
 #include "isph/pressure_laplacian.hpp"
 
 namespace isph {
 
-enum class PpePreconditioner { Diagonal, IncompleteLUT };
-inline constexpr NameTable<PpePreconditioner, 2> kPpePreconditioners{
-    {{"jacobi", PpePreconditioner::Diagonal}, {"ilut", PpePreconditioner::IncompleteLUT}}};
+/// The preconditioner of BiCGSTAB, by name: "jacobi" (the diagonal), "ilut"
+/// (Eigen's incomplete LU, refactorised every step: slow, kept as a
+/// reference) or "amg" (smoothed-aggregation multigrid, ppe_multigrid.hpp:
+/// an iteration count nearly independent of N).
+enum class PpePreconditioner { Diagonal, IncompleteLUT, Multigrid };
+inline constexpr NameTable<PpePreconditioner, 3> kPpePreconditioners{
+    {{"jacobi", PpePreconditioner::Diagonal},
+     {"ilut", PpePreconditioner::IncompleteLUT},
+     {"amg", PpePreconditioner::Multigrid}}};
 [[nodiscard]] inline PpePreconditioner ppe_preconditioner_from_name(std::string_view name) {
   return choose_by_name("PPE preconditioner", name, kPpePreconditioners);
 }
@@ -62,7 +70,12 @@ inline constexpr NameTable<PpePreconditioner, 2> kPpePreconditioners{
 struct PpeParameters {
   PressureLaplacian laplacian = PressureLaplacian::ShaoLo2003;
   PpePreconditioner preconditioner = PpePreconditioner::Diagonal;
-  Real tolerance = 1e-9;     ///< relative residual |b - A P| / |b|
+  /// Relative residual |b - A P| / |b| at which the solve stops. 1e-6, the
+  /// default of published ISPH codes [Chow2018]: on the gate (Table 2) it
+  /// moves the surface by 1e-7 m against 1e-9 and saves a fifth of the
+  /// iterations; 1e-3 moves it by 0.9 mm (REPORT.md, Performance). Tests of
+  /// an identity "to solver tolerance" set 1e-9 themselves.
+  Real tolerance = 1e-6;
   int max_iterations = 2000;
   /// Where P = 0 is imposed (free_surface_pressure.hpp, errata E-13).
   FreeSurfacePressure free_surface_pressure = FreeSurfacePressure::DirichletOnParticles;
@@ -114,7 +127,8 @@ class PressurePoissonSolver {
   std::vector<int> slot_offset_, row_count_;
   std::vector<std::pair<int, Real>> slots_;
   Eigen::VectorXd b_, x_;
-  Eigen::BiCGSTAB<Matrix, Eigen::DiagonalPreconditioner<Real>> bicgstab_jacobi_;
+  JacobiPreconditioner jacobi_;
+  SmoothedAggregationAmg amg_;
   Eigen::BiCGSTAB<Matrix, Eigen::IncompleteLUT<Real, int>> bicgstab_ilut_;
 };
 

@@ -72,8 +72,9 @@ const std::vector<Key>& keys() {
        "dirichlet_on_particles (P = 0 on surface particles, §3.5), air_ghost (P = 0 on the air outside) or "
        "air_ghost_extrapolated (P = 0 half a spacing above the surface particles; E-13)"},
       {"method.surface_gradient_factor", 2.0, "-", Kind::Positive, "factor on the pressure gradient at the surface (§3.5)"},
-      {"solver.preconditioner", "jacobi", "-", Kind::Text, "BiCGSTAB preconditioner: jacobi or ilut"},
-      {"solver.tolerance", 1e-9, "-", Kind::Positive, "relative residual of the PPE solve"},
+      {"solver.preconditioner", "jacobi", "-", Kind::Text, "BiCGSTAB preconditioner: jacobi, ilut or amg (smoothed-aggregation multigrid)"},
+      {"solver.tolerance", 1e-6, "-", Kind::Positive,
+       "relative residual |b - A P| / |b| at which the PPE solve stops (1e-6 moves the gate's surface by 1e-7 m against 1e-9)"},
       {"solver.max_iterations", 2000, "-", Kind::Integer, "iteration limit of the PPE solve"},
       {"run.penetration_limit", 0, "-", Kind::Integer, "fluid particles allowed inside walls before the run fails"},
       {"run.outside_limit", 0, "-", Kind::Integer, "fluid particles allowed outside the domain (not through the outflow) before the run fails"},

@@ -1,6 +1,8 @@
-// Benchmark of the PPE solvers (§4): Eigen's BiCGSTAB + Jacobi, the
-// solver of poisson_solver.cpp, against hypre's BoomerAMG-preconditioned
-// BiCGSTAB, GMRES and PCG (ppe_solver_hypre.hpp), at 2e3 ... 1e6 unknowns.
+// Benchmark of the PPE solvers (§4): BiCGSTAB + Jacobi (Eigen's, and the
+// suite's of ppe_krylov.hpp), BiCGSTAB + the suite's smoothed-aggregation
+// multigrid (ppe_multigrid.hpp), and, when built with ISPH_WITH_HYPRE,
+// hypre's BoomerAMG-preconditioned BiCGSTAB, GMRES and PCG
+// (ppe_solver_hypre.hpp), at 2e3 ... 1e6 unknowns.
 //
 // The matrix is PPE-like: particles on a square lattice (spacing dx), each
 // coupled to the 20 lattice neighbours within 2.4 dx (the support 2h of
@@ -38,15 +40,17 @@
 #include <vector>
 
 #include "isph/geometry.hpp"
+#include "isph/ppe_krylov.hpp"
+#include "isph/ppe_multigrid.hpp"
+#ifdef ISPH_HAVE_HYPRE
 #include "isph/ppe_solver_hypre.hpp"
+#endif
 #include "isph/projection_divergence_free.hpp"
 #include "isph/step_workspace.hpp"
 
 namespace {
 
-using isph::HypreAmgSolver;
-using isph::HypreKrylov;
-using Matrix = HypreAmgSolver::Matrix;
+using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
 // |dW/dr| of the 2D cubic spline at q = r/h (without its normalisation:
 // a common factor of every weight changes neither the iterations nor the
@@ -145,6 +149,66 @@ Timing eigen_jacobi(const Matrix& A, const Eigen::VectorXd& b, double tol, int r
   return best;
 }
 
+// The suite's own smoothed-aggregation multigrid (ppe_multigrid.hpp) as the
+// preconditioner of Eigen's BiCGSTAB.
+Timing own_amg(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat) {
+  Timing best;
+  for (int k = 0; k < repeat; ++k) {
+    isph::SmoothedAggregationAmg amg;
+    double t0 = now();
+    amg.setup(A);
+    const double setup = now() - t0;
+    t0 = now();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+    const isph::KrylovReport r = isph::bicgstab(A, b, x, amg, tol, 2000);
+    const double solve = now() - t0;
+    best.setup = std::min(best.setup, setup);
+    best.solve = std::min(best.solve, solve);
+    best.iterations = r.iterations;
+    best.residual = (b - A * x).norm() / b.norm();
+    best.converged = r.converged;
+    if (k == 0) {
+      const auto& st = amg.setup_times();
+      std::printf("  (sa-amg: %d levels, operator complexity %.2f; set-up: aggregation %.4f, prolongation %.4f, "
+                  "Galerkin %.4f, coarse LU %.4f s)\n", amg.levels(), amg.operator_complexity(), st.aggregation,
+                  st.prolongation, st.galerkin, st.coarse);
+    }
+  }
+  return best;
+}
+
+// The suite's BiCGSTAB (ppe_krylov.hpp) with the Jacobi preconditioner.
+Timing own_jacobi(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat) {
+  Timing best;
+  for (int k = 0; k < repeat; ++k) {
+    isph::JacobiPreconditioner jacobi;
+    double t0 = now();
+    jacobi.setup(A);
+    const double setup = now() - t0;
+    t0 = now();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+    const isph::KrylovReport r = isph::bicgstab(A, b, x, jacobi, tol, 20000);
+    const double solve = now() - t0;
+    best.setup = std::min(best.setup, setup);
+    best.solve = std::min(best.solve, solve);
+    best.iterations = r.iterations;
+    best.residual = (b - A * x).norm() / b.norm();
+    best.converged = r.converged;
+  }
+  return best;
+}
+
+void print(const char* name, int n, const Timing& t) {
+  const double total = t.copy + t.setup + t.solve;
+  std::printf("%-16s %8d %6d %8.4f %8.4f %8.4f %8.4f %10.3g %9.2e %s\n", name, n, t.iterations, t.copy, t.setup,
+              t.solve, total, 1e6 * total / n, t.residual, t.converged ? "" : "NOT CONVERGED");
+  std::fflush(stdout);
+}
+
+#ifdef ISPH_HAVE_HYPRE
+using isph::HypreAmgSolver;
+using isph::HypreKrylov;
+
 Timing hypre(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat, HypreKrylov k) {
   Timing best;
   HypreAmgSolver s;
@@ -161,11 +225,10 @@ Timing hypre(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat, 
   return best;
 }
 
-void print(const char* name, int n, const Timing& t) {
-  const double total = t.copy + t.setup + t.solve;
-  std::printf("%-16s %8d %6d %8.4f %8.4f %8.4f %8.4f %10.3g %9.2e %s\n", name, n, t.iterations, t.copy, t.setup,
-              t.solve, total, 1e6 * total / n, t.residual, t.converged ? "" : "NOT CONVERGED");
-  std::fflush(stdout);
+void print_hypre(int n, const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat) {
+  print("amg-bicgstab", n, hypre(A, b, tol, repeat, HypreKrylov::BiCGSTAB));
+  print("amg-gmres", n, hypre(A, b, tol, repeat, HypreKrylov::GMRES));
+  print("amg-pcg", n, hypre(A, b, tol, repeat, HypreKrylov::PCG));
 }
 
 // Does the AMG setup of matrix 1 precondition matrix 2 (same size, pair
@@ -197,6 +260,10 @@ void reuse_experiment(int side, double tol) {
   }
 }
 
+#else
+void print_hypre(int, const Matrix&, const Eigen::VectorXd&, double, int) {}
+#endif
+
 // The suite's own PPE: a tank at rest, V* = g dt, projection 1's source;
 // the matrix and right-hand side exactly as PressurePoissonSolver::solve
 // sees them (-A P = -b).
@@ -227,9 +294,9 @@ void tank_benchmark(double tol, int repeat) {
     std::printf("dx %.3f mm: %zu particles, %d unknowns, %.1f non-zeros per row\n", dx * 1e3, s.size(), n,
                 static_cast<double>(A.nonZeros()) / n);
     print("eigen-jacobi", n, eigen_jacobi(A, b, tol, repeat));
-    print("amg-bicgstab", n, hypre(A, b, tol, repeat, HypreKrylov::BiCGSTAB));
-    print("amg-gmres", n, hypre(A, b, tol, repeat, HypreKrylov::GMRES));
-    print("amg-pcg", n, hypre(A, b, tol, repeat, HypreKrylov::PCG));
+    print("jacobi-bicgstab", n, own_jacobi(A, b, tol, repeat));
+    print("sa-amg-bicgstab", n, own_amg(A, b, tol, repeat));
+    print_hypre(n, A, b, tol, repeat);
   }
 }
 
@@ -257,9 +324,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (reuse) {
+#ifdef ISPH_HAVE_HYPRE
     reuse_experiment(100, tol);
     reuse_experiment(316, tol);
     return 0;
+#else
+    std::fprintf(stderr, "--reuse needs the hypre backend (-DISPH_WITH_HYPRE=ON)\n");
+    return 2;
+#endif
   }
   std::printf("tol %g, min of %d runs (1 run at 1e6); times in s (copy: Eigen -> hypre), per unknown in us\n",
               tol, repeat);
@@ -273,9 +345,9 @@ int main(int argc, char** argv) {
     const Matrix A = ppe_like_matrix(side, 0.0, 0, nullptr);
     const Eigen::VectorXd b = source(n);
     print("eigen-jacobi", n, eigen_jacobi(A, b, tol, rep));
-    print("amg-bicgstab", n, hypre(A, b, tol, rep, HypreKrylov::BiCGSTAB));
-    print("amg-gmres", n, hypre(A, b, tol, rep, HypreKrylov::GMRES));
-    print("amg-pcg", n, hypre(A, b, tol, rep, HypreKrylov::PCG));
+    print("jacobi-bicgstab", n, own_jacobi(A, b, tol, rep));
+    print("sa-amg-bicgstab", n, own_amg(A, b, tol, rep));
+    print_hypre(n, A, b, tol, rep);
   }
   return 0;
 }

@@ -1,0 +1,143 @@
+/**
+# §4, the Krylov solver of the PPE: preconditioned BiCGSTAB in one team
+
+The PPE matrix is not symmetric (the dummy rule of §3.5 folds a dummy's
+coefficient onto its wall in the fluid row only), so conjugate gradients has
+no theory here; BiCGSTAB [vanderVorst1992, Alg. 1] needs only products with
+K and two applications of the preconditioner M per iteration:
+
+    r = b - K x, r0 = r, rho = alpha = omega = 1, v = p = 0
+    repeat:
+      rho' = r0.r;  beta = (rho'/rho)(alpha/omega);  rho = rho'
+      p = r + beta (p - omega v);  y = M^{-1} p;  v = K y
+      alpha = rho / (r0.v);  s = r - alpha v
+      z = M^{-1} s;  t = K z;  omega = (t.s)/(t.t)
+      x += alpha y + omega z;  r = s - omega t
+    until |r| <= tol |b|
+
+It replaces Eigen's BiCGSTAB for three measured reasons: Eigen runs the
+vector operations on one thread and opens a parallel region per product
+(two per iteration: the second core idles, and a busy core stalls every
+region); it reports the recurrence residual, not |b - K x|; and its
+iteration count restarts from 0 after a breakdown (research/code-review.md,
+R2). Here the whole solve is one parallel region (team_linear_algebra.hpp),
+deterministic at any thread count, and the residual reported is the true one,
+computed after the last iteration.
+*/
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "isph/team_linear_algebra.hpp"
+
+namespace isph {
+
+struct KrylovReport {
+  int iterations = 0;
+  Real residual = 0;  ///< true |b - K x| / |b| at the end
+  bool converged = false;
+};
+
+/// The diagonal (Jacobi) preconditioner, z = D^{-1} r.
+class JacobiPreconditioner {
+ public:
+  void setup(const team::Matrix& K) {
+    inv_diag_ = K.diagonal().cwiseInverse();
+  }
+  /// Every thread of the team calls it.
+  void apply(const team::Vector& r, team::Vector& z) const {
+    const auto n = static_cast<long>(r.size());
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; ++i) z[i] = inv_diag_[i] * r[i];
+  }
+
+ private:
+  team::Vector inv_diag_;
+};
+
+/// Solve K x = b to |b - K x| <= tol |b| from the guess in x, with the
+/// preconditioner M (set up for K); at most max_iterations iterations.
+template <class Preconditioner>
+KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector& x,
+                      const Preconditioner& M, Real tol, int max_iterations) {
+  const Eigen::Index n = K.rows();
+  KrylovReport report;
+  team::Vector r(n), r0(n), p(n), v(n), y(n), s(n), z(n), t(n);
+  team::DotScratch scratch;
+  scratch.reserve(n);
+  p.setZero();
+  v.setZero();
+  Real b_norm2 = 0, r_norm2 = 0;  // written once, by one thread
+  int iterations = 0;
+#pragma omp parallel
+  {
+    int turn = 0;
+    const Real bn2 = team::dot(scratch, turn, b, b);  // every thread gets the same value
+    team::residual(K, x, b, r);
+#pragma omp for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
+    Real rn2 = team::dot(scratch, turn, r, r);
+    const Real target2 = tol * tol * bn2;
+    Real rho = 1, alpha = 1, omega = 1;
+    int k = 0;
+    Real r0_norm2 = rn2;
+    const Real eps2 = std::numeric_limits<Real>::epsilon() * std::numeric_limits<Real>::epsilon();
+    while (rn2 > target2 && k < max_iterations && bn2 > 0) {
+      ++k;
+      Real rho_new = team::dot(scratch, turn, r0, r);
+      if (std::abs(rho_new) < eps2 * r0_norm2) {
+        // r has become orthogonal to the shadow residual r0: restart from
+        // the true residual [vanderVorst1992, §3] (Eigen does the same).
+        team::residual(K, x, b, r);
+#pragma omp for schedule(static)
+        for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
+        rho_new = r0_norm2 = team::dot(scratch, turn, r, r);
+      }
+      const Real beta = (rho_new / rho) * (alpha / omega);
+      rho = rho_new;
+#pragma omp for schedule(static)
+      for (Eigen::Index i = 0; i < n; ++i) p[i] = r[i] + beta * (p[i] - omega * v[i]);
+      M.apply(p, y);
+      team::multiply(K, y, v);
+      alpha = rho / team::dot(scratch, turn, r0, v);
+      const Real s_norm2 = scratch.reduce(n, turn, [&](Eigen::Index first, Eigen::Index last) {
+        const Eigen::Index len = last - first;
+        s.segment(first, len) = r.segment(first, len) - alpha * v.segment(first, len);
+        return s.segment(first, len).squaredNorm();
+      });
+      if (s_norm2 <= target2) {  // converged half way: x += alpha y
+#pragma omp for schedule(static)
+        for (Eigen::Index i = 0; i < n; ++i) x[i] += alpha * y[i];
+        rn2 = s_norm2;
+        break;
+      }
+      M.apply(s, z);
+      team::multiply(K, z, t);
+      const Real tt = team::dot(scratch, turn, t, t);
+      omega = tt > 0 ? team::dot(scratch, turn, t, s) / tt : 0.0;
+      rn2 = scratch.reduce(n, turn, [&](Eigen::Index first, Eigen::Index last) {
+        const Eigen::Index len = last - first;
+        x.segment(first, len) += alpha * y.segment(first, len) + omega * z.segment(first, len);
+        r.segment(first, len) = s.segment(first, len) - omega * t.segment(first, len);
+        return r.segment(first, len).squaredNorm();
+      });
+      if (omega == 0.0) break;  // stagnation
+    }
+    // The true residual, not the recurrence's.
+    team::residual(K, x, b, r);
+    const Real true2 = team::dot(scratch, turn, r, r);
+#pragma omp single
+    {
+      iterations = k;
+      b_norm2 = bn2;
+      r_norm2 = true2;
+    }
+  }
+  report.iterations = iterations;
+  report.residual = b_norm2 > 0 ? std::sqrt(r_norm2 / b_norm2) : 0.0;
+  report.converged = std::isfinite(report.residual) && report.residual <= tol;
+  return report;
+}
+
+}  // namespace isph

@@ -1,0 +1,302 @@
+#include "isph/ppe_multigrid.hpp"
+
+#include "isph/team_linear_algebra.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace isph {
+
+namespace {
+
+using Matrix = SmoothedAggregationAmg::Matrix;
+
+// Steps 1-2 of the header: the strong neighbours of each row and the greedy
+// aggregation of [VanekMandelBrezina1996, §3]. Returns the aggregate of every
+// row and sets `count` to the number of aggregates.
+std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
+  const auto n = static_cast<int>(K.rows());
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  const Real* value = K.valuePtr();
+  std::vector<Real> diag(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (inner[k] == i) diag[static_cast<std::size_t>(i)] = value[k];
+    }
+  }
+  // strong[k]: the entry k = (i, j), j != i, passes |k_ij| >= theta sqrt(k_ii k_jj)
+  std::vector<char> strong(static_cast<std::size_t>(outer[n]), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int j = inner[k];
+      strong[static_cast<std::size_t>(k)] =
+          j != i && std::abs(value[k]) >= theta * std::sqrt(diag[static_cast<std::size_t>(i)] *
+                                                             diag[static_cast<std::size_t>(j)]);
+    }
+  }
+  std::vector<int> agg(static_cast<std::size_t>(n), -1);
+  count = 0;
+  // Pass 1: a row whose strong neighbours are all free starts an aggregate.
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<std::size_t>(i)] >= 0) continue;
+    bool free = true;
+    for (int k = outer[i]; k < outer[i + 1] && free; ++k) {
+      if (strong[static_cast<std::size_t>(k)] && agg[static_cast<std::size_t>(inner[k])] >= 0) free = false;
+    }
+    if (!free) continue;
+    agg[static_cast<std::size_t>(i)] = count;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (strong[static_cast<std::size_t>(k)]) agg[static_cast<std::size_t>(inner[k])] = count;
+    }
+    ++count;
+  }
+  // Pass 2: the rest join the aggregate of their strongest aggregated
+  // neighbour (of pass 1 only: no chains).
+  std::vector<int> pass1(agg);
+  for (int i = 0; i < n; ++i) {
+    if (pass1[static_cast<std::size_t>(i)] >= 0) continue;
+    Real best = 0;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int a = pass1[static_cast<std::size_t>(inner[k])];
+      if (strong[static_cast<std::size_t>(k)] && a >= 0 && std::abs(value[k]) > best) {
+        best = std::abs(value[k]);
+        agg[static_cast<std::size_t>(i)] = a;
+      }
+    }
+  }
+  // Pass 3: what is still free starts aggregates with its free strong neighbours.
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<std::size_t>(i)] >= 0) continue;
+    agg[static_cast<std::size_t>(i)] = count;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (strong[static_cast<std::size_t>(k)] && agg[static_cast<std::size_t>(inner[k])] < 0) {
+        agg[static_cast<std::size_t>(inner[k])] = count;
+      }
+    }
+    ++count;
+  }
+  return agg;
+}
+
+// Step 3: P = (I - omega D^{-1} K) P0, row by row. Row i of K P0 has the
+// entry sum_{j in aggregate c} k_ij in column c, for the aggregates c of the
+// neighbours of i; P0 adds 1 in column agg(i).
+Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
+                             const std::vector<int>& agg, int coarse, Real omega) {
+  const auto n = static_cast<int>(K.rows());
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  const Real* value = K.valuePtr();
+  std::vector<int> row_start(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<std::pair<int, Real>> entries(static_cast<std::size_t>(outer[n]));
+  std::vector<int> row_count(static_cast<std::size_t>(n), 0);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    auto* row = entries.data() + outer[i];
+    int c = 0;
+    const Real scale = -omega * inv_diag[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int a = agg[static_cast<std::size_t>(inner[k])];
+      Real v = scale * value[k];
+      if (inner[k] == i) v += 1.0;  // P0's 1 in column agg(i)
+      int m = 0;
+      while (m < c && row[m].first != a) ++m;
+      if (m < c) {
+        row[m].second += v;
+      } else {
+        row[c++] = {a, v};
+      }
+    }
+    std::sort(row, row + c, [](const auto& l, const auto& r) { return l.first < r.first; });
+    row_count[static_cast<std::size_t>(i)] = c;
+  }
+  for (int i = 0; i < n; ++i) {
+    row_start[static_cast<std::size_t>(i) + 1] = row_start[static_cast<std::size_t>(i)] + row_count[static_cast<std::size_t>(i)];
+  }
+  Matrix P(n, coarse);
+  P.resizeNonZeros(row_start.back());
+  std::copy(row_start.begin(), row_start.end(), P.outerIndexPtr());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const auto* row = entries.data() + outer[i];
+    for (int m = 0; m < row_count[static_cast<std::size_t>(i)]; ++m) {
+      P.innerIndexPtr()[row_start[static_cast<std::size_t>(i)] + m] = row[m].first;
+      P.valuePtr()[row_start[static_cast<std::size_t>(i)] + m] = row[m].second;
+    }
+  }
+  return P;
+}
+
+Eigen::VectorXd inverse_diagonal(const Matrix& K) {
+  Eigen::VectorXd d = K.diagonal();
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (!(d[i] > 0.0)) throw std::invalid_argument("SmoothedAggregationAmg: a non-positive diagonal entry");
+    d[i] = 1.0 / d[i];
+  }
+  return d;
+}
+
+// Gershgorin's bound of the spectral radius of D^{-1} K: max_i sum_j |k_ij| / k_ii.
+Real jacobi_spectral_bound(const Matrix& K, const Eigen::VectorXd& inv_diag) {
+  Real bound = 0;
+  for (int i = 0; i < K.rows(); ++i) {
+    Real sum = 0;
+    for (Matrix::InnerIterator it(K, i); it; ++it) sum += std::abs(it.value());
+    bound = std::max(bound, sum * inv_diag[i]);
+  }
+  return bound;
+}
+
+
+// C = A B (row-major, Gustavson's row-by-row product): two passes over the
+// rows, one to count the entries of each row of C, one to fill them, each
+// thread with a dense marker of C's columns. Rows come out sorted.
+Matrix sparse_product(const Matrix& A, const Matrix& B) {
+  const auto n = static_cast<int>(A.rows());
+  const auto m = static_cast<int>(B.cols());
+  const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
+  const int *bo = B.outerIndexPtr(), *bi = B.innerIndexPtr();
+  const Real *av = A.valuePtr(), *bv = B.valuePtr();
+  Matrix C(n, m);
+  int* co = C.outerIndexPtr();
+  co[0] = 0;
+#pragma omp parallel
+  {
+    std::vector<int> marker(static_cast<std::size_t>(m), -1);
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      int count = 0;
+      for (int k = ao[i]; k < ao[i + 1]; ++k) {
+        const int j = ai[k];
+        for (int l = bo[j]; l < bo[j + 1]; ++l) {
+          if (marker[static_cast<std::size_t>(bi[l])] != i) {
+            marker[static_cast<std::size_t>(bi[l])] = i;
+            ++count;
+          }
+        }
+      }
+      co[i + 1] = count;
+    }
+  }
+  for (int i = 0; i < n; ++i) co[i + 1] += co[i];
+  C.resizeNonZeros(co[n]);
+  int* ci = C.innerIndexPtr();
+  Real* cv = C.valuePtr();
+#pragma omp parallel
+  {
+    std::vector<int> slot(static_cast<std::size_t>(m), -1);  // column -> position in the row
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      int end = co[i];
+      for (int k = ao[i]; k < ao[i + 1]; ++k) {
+        const int j = ai[k];
+        for (int l = bo[j]; l < bo[j + 1]; ++l) {
+          const int c = bi[l];
+          int& at = slot[static_cast<std::size_t>(c)];
+          if (at < co[i] || at >= end || ci[at] != c) {
+            at = end++;
+            ci[at] = c;
+            cv[at] = 0;
+          }
+          cv[at] += av[k] * bv[l];
+        }
+      }
+      // insertion sort of the row by column
+      for (int a = co[i] + 1; a < end; ++a) {
+        const int c = ci[a];
+        const Real v = cv[a];
+        int b = a - 1;
+        while (b >= co[i] && ci[b] > c) {
+          ci[b + 1] = ci[b];
+          cv[b + 1] = cv[b];
+          --b;
+        }
+        ci[b + 1] = c;
+        cv[b + 1] = v;
+      }
+    }
+  }
+  return C;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void SmoothedAggregationAmg::setup(const Matrix& K) {
+  if (K.rows() != K.cols()) throw std::invalid_argument("SmoothedAggregationAmg: the matrix is not square");
+  times_ = {};
+  levels_.resize(1);
+  levels_.front().A = K;
+  std::size_t l = 0;
+  while (true) {
+    {
+      Level& fine = levels_[l];
+      fine.inv_diag = inverse_diagonal(fine.A);
+      const auto n = static_cast<int>(fine.A.rows());
+      fine.x.resize(n);
+      fine.b.resize(n);
+      fine.r.resize(n);
+      if (n <= params_.coarse_size || static_cast<int>(levels_.size()) >= params_.max_levels) break;
+      auto t0 = std::chrono::steady_clock::now();
+      int coarse = 0;
+      const std::vector<int> agg = aggregate(fine.A, params_.strength, coarse);
+      times_.aggregation += seconds_since(t0);
+      if (coarse >= n) break;  // nothing aggregated: this is the coarsest level
+      t0 = std::chrono::steady_clock::now();
+      const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(fine.A, fine.inv_diag));
+      fine.P = smoothed_prolongation(fine.A, fine.inv_diag, agg, coarse, omega);
+      fine.R = fine.P.transpose();
+      times_.prolongation += seconds_since(t0);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    Matrix Ac = sparse_product(levels_[l].R, sparse_product(levels_[l].A, levels_[l].P));
+    times_.galerkin += seconds_since(t0);
+    if (levels_.size() == l + 1) levels_.emplace_back();
+    ++l;
+    levels_[l].A = std::move(Ac);
+    levels_[l].P.resize(0, 0);
+    levels_[l].R.resize(0, 0);
+  }
+  levels_.resize(l + 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  coarse_lu_.compute(Eigen::MatrixXd(levels_.back().A));
+  times_.coarse = seconds_since(t0);
+}
+
+// One V(1,1)-cycle on level l for K_l x = b from x = 0; every loop is a
+// work-sharing loop of the calling team (team_linear_algebra.hpp).
+void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) const {
+  const Level& L = levels_[l];
+  const auto n = static_cast<long>(L.A.rows());
+  if (l + 1 == levels_.size()) {
+#pragma omp single
+    x = coarse_lu_.solve(b);
+    return;
+  }
+  const Real w = params_.jacobi_weight;
+#pragma omp for schedule(static)
+  for (long i = 0; i < n; ++i) x[i] = w * L.inv_diag[i] * b[i];  // pre-smoothing from 0
+  team::residual(L.A, x, b, L.r);
+  const Level& C = levels_[l + 1];
+  team::multiply(L.R, L.r, C.b);  // restrict
+  cycle(l + 1, C.b, C.x);
+  team::multiply_add(L.P, C.x, x);  // prolong and correct
+  team::residual(L.A, x, b, L.r);
+#pragma omp for schedule(static)
+  for (long i = 0; i < n; ++i) x[i] += w * L.inv_diag[i] * L.r[i];  // post-smoothing
+}
+
+double SmoothedAggregationAmg::operator_complexity() const {
+  if (levels_.empty()) return 0.0;
+  double total = 0;
+  for (const Level& L : levels_) total += static_cast<double>(L.A.nonZeros());
+  return total / static_cast<double>(levels_.front().A.nonZeros());
+}
+
+}  // namespace isph

@@ -1,0 +1,141 @@
+// Tests of src/isph/ppe_multigrid.hpp and src/isph/ppe_krylov.hpp: the
+// multigrid-preconditioned BiCGSTAB of the PPE against the Jacobi one, on the
+// suite's own matrices (the still tank of §6.1's size and finer).
+#include "isph/ppe_multigrid.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "isph/geometry.hpp"
+#include "isph/ppe_krylov.hpp"
+#include "isph/projection_divergence_free.hpp"
+#include "isph/step_workspace.hpp"
+
+namespace isph {
+namespace {
+
+// The PPE of a still tank (width x depth) at spacing dx, first step of
+// projection 1 from rest (V* = g dt): the matrix K = -A and b, as
+// PressurePoissonSolver::solve sees them.
+struct TankPpe {
+  team::Matrix K;
+  team::Vector b;
+  explicit TankPpe(Real dx, Real width = 0.15, Real depth = 0.15) {
+    IsphParameters p;
+    p.dx = dx;
+    p.time.dt_fixed = 1e-3 * dx / 0.0035;
+    const LatticeGeometry g = tank_geometry(width, depth, depth + 0.05, dx);
+    ParticleSet s;
+    const BoundaryMap map = lay_particles(g, p.fluid, s);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s.kind[i] == ParticleKind::Fluid) s.vy[i] = p.fluid.g.y * p.time.dt_fixed;
+    }
+    StepWorkspace ws(p, s, map);
+    ws.search_and_density();
+    ws.flag_free_surface();
+    DivergenceFreeProjection::build_source(ws, p.time.dt_fixed);
+    (void)ws.solve_pressure();
+    K = ws.ppe().matrix();
+    b.resize(K.rows());
+    for (Eigen::Index r = 0; r < K.rows(); ++r) {
+      b[r] = -ws.source()[ws.ppe().particle_of()[static_cast<std::size_t>(r)]];
+    }
+  }
+};
+
+KrylovReport solve_jacobi(const TankPpe& t, team::Vector& x, Real tol) {
+  JacobiPreconditioner jacobi;
+  jacobi.setup(t.K);
+  x = team::Vector::Zero(t.K.rows());
+  return bicgstab(t.K, t.b, x, jacobi, tol, 5000);
+}
+
+KrylovReport solve_amg(const TankPpe& t, team::Vector& x, Real tol) {
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  x = team::Vector::Zero(t.K.rows());
+  return bicgstab(t.K, t.b, x, amg, tol, 5000);
+}
+
+// Property: both preconditioners solve the same system, so their solutions
+// agree. At a true relative residual of 1e-10 each, the errors are at most
+// cond(K) x 1e-10 relative, and cond(K) of this tank is about 350
+// (research/code-review.md, T3): 1e-6 of the largest pressure is a bound
+// with a margin of 30.
+TEST(Multigrid, AgreesWithJacobiOnTheTankPpeSec4) {
+  const TankPpe t(0.0035);
+  team::Vector xj, xa;
+  const KrylovReport rj = solve_jacobi(t, xj, 1e-10);
+  const KrylovReport ra = solve_amg(t, xa, 1e-10);
+  ASSERT_TRUE(rj.converged);
+  ASSERT_TRUE(ra.converged);
+  EXPECT_LE(ra.residual, 1e-10);  // the true residual, computed after the solve
+  const Real scale = xj.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 100.0);  // a tank 0.15 m deep: about 1.4 kPa at the bed
+  EXPECT_LE((xj - xa).cwiseAbs().maxCoeff(), 1e-6 * scale);
+  // and it takes far fewer iterations (measured 72 against 6 at 1e-6):
+  EXPECT_LT(3 * ra.iterations, rj.iterations);
+}
+
+// Property: multigrid's iteration count does not grow with the resolution
+// where Jacobi's does. From dx = 3.5 mm to dx/2 (four times the unknowns):
+// Jacobi's count grows like the number of particle layers, x2 (measured
+// 72 -> 141 at 1e-6), so we require > 1.5 of it, which shows this tank is a
+// fair test; the multigrid count may grow by at most 1.5x (measured 6 -> 7).
+TEST(Multigrid, IterationsNearlyIndependentOfResolutionSec4) {
+  const TankPpe coarse(0.0035), fine(0.00175);
+  team::Vector x;
+  const int jc = solve_jacobi(coarse, x, 1e-6).iterations;
+  const int jf = solve_jacobi(fine, x, 1e-6).iterations;
+  const KrylovReport ac = solve_amg(coarse, x, 1e-6);
+  const KrylovReport af = solve_amg(fine, x, 1e-6);
+  ASSERT_TRUE(ac.converged && af.converged);
+  EXPECT_GT(static_cast<double>(jf), 1.5 * jc);
+  EXPECT_LE(static_cast<double>(af.iterations), 1.5 * ac.iterations);
+}
+
+// Property: the hierarchy coarsens (several levels, fewer unknowns on each)
+// without filling in: the operator complexity of smoothed aggregation in 2-D
+// is about 1.3-1.5 (measured 1.31-1.37); 2 would mean the aggregates have
+// collapsed to pairs or the coarse operators have filled in.
+TEST(Multigrid, HierarchyCoarsensWithoutFillSec4) {
+  const TankPpe t(0.00175);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  EXPECT_GE(amg.levels(), 3);
+  EXPECT_GT(amg.operator_complexity(), 1.0);
+  EXPECT_LT(amg.operator_complexity(), 2.0);
+}
+
+// Property: the solve is the same bit for bit at one and two threads (the
+// dot products are summed over fixed blocks, team_linear_algebra.hpp).
+TEST(Multigrid, SameBitsAtOneAndTwoThreads) {
+  const TankPpe t(0.00175);
+  team::Vector x1, x2;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const KrylovReport r1 = solve_amg(t, x1, 1e-8);
+  omp_set_num_threads(2);
+  const KrylovReport r2 = solve_amg(t, x2, 1e-8);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(r1.iterations, r2.iterations);
+  EXPECT_EQ(r1.residual, r2.residual);
+  for (Eigen::Index i = 0; i < x1.size(); ++i) ASSERT_EQ(x1[i], x2[i]) << "unknown " << i;
+}
+
+// Property: a solve that cannot reach its tolerance in the iterations given
+// says so (converged false, the true residual above the tolerance) instead
+// of returning a partial answer as a solution.
+TEST(Multigrid, IterationLimitIsReportedSec4) {
+  const TankPpe t(0.0035);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  team::Vector x = team::Vector::Zero(t.K.rows());
+  const KrylovReport r = bicgstab(t.K, t.b, x, amg, 1e-14, 1);
+  EXPECT_FALSE(r.converged);
+  EXPECT_GT(r.residual, 1e-14);
+  EXPECT_EQ(r.iterations, 1);
+}
+
+}  // namespace
+}  // namespace isph
