@@ -23,6 +23,9 @@ struct TankState {
     // The tests compare solves "to solver tolerance" (Sec. 5's identities):
     // tighter than the production default of 1e-6.
     params.ppe.tolerance = 1e-9;
+    // The unknowns alone as rows (the multigrid's stable numbering adds the
+    // surface particles as identity rows; tests/ppe_multigrid_test.cpp).
+    params.ppe.preconditioner = PpePreconditioner::Diagonal;
     const LatticeGeometry g = tank_geometry(0.07, 0.049, 0.06, params.dx);
     map = lay_particles(g, params.fluid, s);
     std::mt19937_64 rng(seed);

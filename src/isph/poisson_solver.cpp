@@ -20,8 +20,11 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
   const Real g_full = air_ghost ? lattice_laplacian_weight(kernel, eta, dx) : 0.0;
   unknown_of_.assign(n, -1);
   particle_of_.clear();
+  // Dirichlet rows (stable numbering): every non-dummy particle has a row,
+  // a surface particle's the identity row P = 0.
+  const bool dirichlet_rows = dirichlet_rows_;
   for (std::size_t i = 0; i < n; ++i) {
-    if (s.kind[i] != ParticleKind::Dummy && (air_ghost || !s.free_surface[i])) {
+    if (s.kind[i] != ParticleKind::Dummy && (air_ghost || dirichlet_rows || !s.free_surface[i])) {
       unknown_of_[i] = static_cast<int>(particle_of_.size());
       particle_of_.push_back(static_cast<Index>(i));
     }
@@ -43,6 +46,12 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
     const auto ru = static_cast<std::size_t>(r);
     const Index i = particle_of_[ru];
     auto* row = slots_.data() + slot_offset_[ru];
+    if (dirichlet_rows && s.free_surface[i]) {  // P_i = 0, decoupled
+      row[0] = {r, 1.0};
+      row_count_[ru] = 1;
+      anchored_[ru] = 1;
+      continue;
+    }
     int count = 0;
     Real diag = 0;
     bool anchored = false;
@@ -60,7 +69,7 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
       if (w == i) continue;           // Neumann: a_ij (P_i - P_i) = 0
       diag += a;
       const int col = unknown_of_[w];
-      if (col < 0) {
+      if (col < 0 || (dirichlet_rows && s.free_surface[w])) {
         anchored = true;  // Dirichlet neighbour: P_w = 0
       } else {
         row[count++] = {col, a};  // -A: -(-a_ij) = a_ij off the diagonal
@@ -166,12 +175,44 @@ void PressurePoissonSolver::assemble(const ParticleSet& s, const NeighbourList& 
                                      const CubicSplineKernel2D& kernel, Real eta,
                                      const BoundaryMap& map, const PpeParameters& params, Real dx) {
   const FreeSurfacePressure air = params.free_surface_pressure;
+  // Multigrid reuses its set-up over steps, which needs the same rows in the
+  // same order: the stable numbering. BiCGSTAB + Jacobi keeps the paper's
+  // system, the unknowns alone.
+  dirichlet_rows_ = params.preconditioner == PpePreconditioner::Multigrid && !has_air_ghosts(air);
   if (params.laplacian == PressureLaplacian::ShaoLo2003) {
     fill_rows<PressureLaplacianShaoLo2003>(s, nl, kernel, eta, map, air, dx);
   } else {
     fill_rows<PressureLaplacianLee2008>(s, nl, kernel, eta, map, air, dx);
   }
   check_anchors(s);
+}
+
+KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params) {
+  // The hierarchy of an earlier step preconditions this one while the rows
+  // are the same and it still works: rebuilt after `amg_rebuild_steps`
+  // solves, when the solve took more than 1.5 times (and 2 more than) the
+  // iterations right after the last set-up, or when it fails (then the
+  // solve is repeated with a fresh set-up).
+  const bool same_rows = amg_age_ >= 0 && amg_rows_ == A_.rows();
+  const bool stale = !same_rows || amg_age_ >= params.amg_rebuild_steps ||
+                     amg_last_iterations_ > std::max(amg_fresh_iterations_ * 3 / 2, amg_fresh_iterations_ + 2);
+  amg_built_ = false;
+  if (!stale) {
+    amg_.refresh_finest(A_);
+    ++amg_age_;
+    const Eigen::VectorXd guess = x_;
+    KrylovReport k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations);
+    amg_last_iterations_ = k.iterations;
+    if (k.converged) return k;
+    x_ = guess;
+  }
+  amg_.setup(A_);
+  amg_built_ = true;
+  amg_rows_ = A_.rows();
+  amg_age_ = 1;
+  KrylovReport k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations);
+  amg_fresh_iterations_ = amg_last_iterations_ = k.iterations;
+  return k;
 }
 
 PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> source,
@@ -183,8 +224,9 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
   x_.resize(rows);
   for (int r = 0; r < rows; ++r) {
     const Index i = particle_of_[static_cast<std::size_t>(r)];
-    b_[r] = -source[i];  // -A P = -b
-    x_[r] = s.p[i];                       // warm start
+    const bool dirichlet = dirichlet_rows_ && s.free_surface[i];
+    b_[r] = dirichlet ? 0.0 : -source[i];  // -A P = -b
+    x_[r] = dirichlet ? 0.0 : s.p[i];       // warm start
   }
   if (rows > 0 && b_.norm() == 0.0) {
     x_.setZero();
@@ -198,8 +240,8 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
           jacobi_.setup(A_);
           k = bicgstab(A_, b_, x_, jacobi_, params.tolerance, params.max_iterations);
         } else {
-          amg_.setup(A_);
-          k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations);
+          k = solve_multigrid(params);
+          report.preconditioner_built = amg_built_;
         }
         report.iterations = k.iterations;
         report.residual = k.residual;
@@ -227,7 +269,8 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
   }
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s.kind[i] == ParticleKind::Dummy) continue;
-    s.p[i] = unknown_of_[i] >= 0 ? x_[unknown_of_[i]] : 0.0;  // surface (paper's condition): P = 0
+    const bool unknown = unknown_of_[i] >= 0 && !(dirichlet_rows_ && s.free_surface[i]);
+    s.p[i] = unknown ? x_[unknown_of_[i]] : 0.0;  // surface (paper's condition): P = 0
   }
   apply_dummy_pressure(s, map);
   return report;

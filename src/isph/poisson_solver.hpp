@@ -69,7 +69,7 @@ inline constexpr NameTable<PpePreconditioner, 3> kPpePreconditioners{
 
 struct PpeParameters {
   PressureLaplacian laplacian = PressureLaplacian::ShaoLo2003;
-  PpePreconditioner preconditioner = PpePreconditioner::Diagonal;
+  PpePreconditioner preconditioner = PpePreconditioner::Multigrid;
   /// Relative residual |b - A P| / |b| at which the solve stops. 1e-6, the
   /// default of published ISPH codes [Chow2018]: on the gate (Table 2) it
   /// moves the surface by 1e-7 m against 1e-9 and saves a fifth of the
@@ -77,6 +77,9 @@ struct PpeParameters {
   /// an identity "to solver tolerance" set 1e-9 themselves.
   Real tolerance = 1e-6;
   int max_iterations = 2000;
+  /// amg: the multigrid set-up of one step is reused for at most this many
+  /// solves (fewer if the iterations grow, poisson_solver.cpp).
+  int amg_rebuild_steps = 10;
   /// Where P = 0 is imposed (free_surface_pressure.hpp, errata E-13).
   FreeSurfacePressure free_surface_pressure = FreeSurfacePressure::DirichletOnParticles;
 };
@@ -90,7 +93,8 @@ class PpeError : public std::runtime_error {
 struct PpeReport {
   std::size_t unknowns = 0;
   int iterations = 0;
-  Real residual = 0;  ///< relative residual reached
+  Real residual = 0;  ///< true relative residual |b - A P| / |b| reached
+  bool preconditioner_built = false;  ///< amg: the hierarchy was set up anew for this solve
 };
 
 class PressurePoissonSolver {
@@ -118,6 +122,7 @@ class PressurePoissonSolver {
   void fill_rows(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
                  Real eta, const BoundaryMap& map, FreeSurfacePressure surface, Real dx);
   void check_anchors(const ParticleSet& s) const;
+  KrylovReport solve_multigrid(const PpeParameters& params);
 
   Matrix A_;
   std::vector<int> unknown_of_;     // particle -> row, or -1
@@ -129,6 +134,11 @@ class PressurePoissonSolver {
   Eigen::VectorXd b_, x_;
   JacobiPreconditioner jacobi_;
   SmoothedAggregationAmg amg_;
+  bool dirichlet_rows_ = false;  // stable numbering: surface particles as identity rows
+  Eigen::Index amg_rows_ = 0;
+  int amg_age_ = -1;             // solves since the last set-up; -1: none yet
+  int amg_fresh_iterations_ = 0, amg_last_iterations_ = 0;
+  bool amg_built_ = false;
   Eigen::BiCGSTAB<Matrix, Eigen::IncompleteLUT<Real, int>> bicgstab_ilut_;
 };
 

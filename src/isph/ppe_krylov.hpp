@@ -47,9 +47,9 @@ class JacobiPreconditioner {
   }
   /// Every thread of the team calls it.
   void apply(const team::Vector& r, team::Vector& z) const {
-    const auto n = static_cast<long>(r.size());
-#pragma omp for schedule(static)
-    for (long i = 0; i < n; ++i) z[i] = inv_diag_[i] * r[i];
+    team::for_blocks(r.size(), [&](Eigen::Index i, Eigen::Index m) {
+      z.segment(i, m) = inv_diag_.segment(i, m).cwiseProduct(r.segment(i, m));
+    });
   }
 
  private:
@@ -96,8 +96,9 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
       }
       const Real beta = (rho_new / rho) * (alpha / omega);
       rho = rho_new;
-#pragma omp for schedule(static)
-      for (Eigen::Index i = 0; i < n; ++i) p[i] = r[i] + beta * (p[i] - omega * v[i]);
+      team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {
+        p.segment(i, m) = r.segment(i, m) + beta * (p.segment(i, m) - omega * v.segment(i, m));
+      });
       M.apply(p, y);
       team::multiply(K, y, v);
       alpha = rho / team::dot(scratch, turn, r0, v);

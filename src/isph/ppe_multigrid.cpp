@@ -38,10 +38,17 @@ std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
     }
   }
   std::vector<int> agg(static_cast<std::size_t>(n), -1);
+  // A row with no coupling at all (a Dirichlet row of the stable numbering,
+  // poisson_solver.cpp) belongs to no aggregate: the smoother solves it
+  // exactly, and the coarse levels never see it.
+  constexpr int kIsolated = -2;
+  for (int i = 0; i < n; ++i) {
+    if (outer[i + 1] - outer[i] <= 1) agg[static_cast<std::size_t>(i)] = kIsolated;
+  }
   count = 0;
   // Pass 1: a row whose strong neighbours are all free starts an aggregate.
   for (int i = 0; i < n; ++i) {
-    if (agg[static_cast<std::size_t>(i)] >= 0) continue;
+    if (agg[static_cast<std::size_t>(i)] != -1) continue;
     bool free = true;
     for (int k = outer[i]; k < outer[i + 1] && free; ++k) {
       if (strong[static_cast<std::size_t>(k)] && agg[static_cast<std::size_t>(inner[k])] >= 0) free = false;
@@ -57,7 +64,7 @@ std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
   // neighbour (of pass 1 only: no chains).
   std::vector<int> pass1(agg);
   for (int i = 0; i < n; ++i) {
-    if (pass1[static_cast<std::size_t>(i)] >= 0) continue;
+    if (pass1[static_cast<std::size_t>(i)] != -1) continue;
     Real best = 0;
     for (int k = outer[i]; k < outer[i + 1]; ++k) {
       const int a = pass1[static_cast<std::size_t>(inner[k])];
@@ -69,7 +76,7 @@ std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
   }
   // Pass 3: what is still free starts aggregates with its free strong neighbours.
   for (int i = 0; i < n; ++i) {
-    if (agg[static_cast<std::size_t>(i)] >= 0) continue;
+    if (agg[static_cast<std::size_t>(i)] != -1) continue;
     agg[static_cast<std::size_t>(i)] = count;
     for (int k = outer[i]; k < outer[i + 1]; ++k) {
       if (strong[static_cast<std::size_t>(k)] && agg[static_cast<std::size_t>(inner[k])] < 0) {
@@ -78,6 +85,7 @@ std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
     }
     ++count;
   }
+  for (auto& a : agg) a = std::max(a, -1);
   return agg;
 }
 
@@ -100,6 +108,7 @@ Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
     const Real scale = -omega * inv_diag[i];
     for (int k = outer[i]; k < outer[i + 1]; ++k) {
       const int a = agg[static_cast<std::size_t>(inner[k])];
+      if (a < 0) continue;  // an isolated row: no column of P
       Real v = scale * value[k];
       if (inner[k] == i) v += 1.0;  // P0's 1 in column agg(i)
       int m = 0;
@@ -231,31 +240,33 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 void SmoothedAggregationAmg::setup(const Matrix& K) {
   if (K.rows() != K.cols()) throw std::invalid_argument("SmoothedAggregationAmg: the matrix is not square");
   times_ = {};
+  fine_ = &K;  // level 0 reads the caller's matrix (no copy)
   levels_.resize(1);
-  levels_.front().A = K;
+  levels_.front().A.resize(0, 0);
   std::size_t l = 0;
   while (true) {
     {
       Level& fine = levels_[l];
-      fine.inv_diag = inverse_diagonal(fine.A);
-      const auto n = static_cast<int>(fine.A.rows());
+      const Matrix& A = op(l);
+      fine.inv_diag = inverse_diagonal(A);
+      const auto n = static_cast<int>(A.rows());
       fine.x.resize(n);
       fine.b.resize(n);
       fine.r.resize(n);
       if (n <= params_.coarse_size || static_cast<int>(levels_.size()) >= params_.max_levels) break;
       auto t0 = std::chrono::steady_clock::now();
       int coarse = 0;
-      const std::vector<int> agg = aggregate(fine.A, params_.strength, coarse);
+      const std::vector<int> agg = aggregate(A, params_.strength, coarse);
       times_.aggregation += seconds_since(t0);
-      if (coarse >= n) break;  // nothing aggregated: this is the coarsest level
+      if (coarse == 0 || coarse >= n) break;  // nothing to coarsen: this is the coarsest level
       t0 = std::chrono::steady_clock::now();
-      const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(fine.A, fine.inv_diag));
-      fine.P = smoothed_prolongation(fine.A, fine.inv_diag, agg, coarse, omega);
+      const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
+      fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega);
       fine.R = fine.P.transpose();
       times_.prolongation += seconds_since(t0);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    Matrix Ac = sparse_product(levels_[l].R, sparse_product(levels_[l].A, levels_[l].P));
+    Matrix Ac = sparse_product(levels_[l].R, sparse_product(op(l), levels_[l].P));
     times_.galerkin += seconds_since(t0);
     if (levels_.size() == l + 1) levels_.emplace_back();
     ++l;
@@ -265,38 +276,50 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
   }
   levels_.resize(l + 1);
   const auto t0 = std::chrono::steady_clock::now();
-  coarse_lu_.compute(Eigen::MatrixXd(levels_.back().A));
+  coarse_lu_.compute(Eigen::MatrixXd(op(levels_.size() - 1)));
   times_.coarse = seconds_since(t0);
+}
+
+void SmoothedAggregationAmg::refresh_finest(const Matrix& K) {
+  if (levels_.empty() || K.rows() != op(0).rows()) {
+    throw std::logic_error("SmoothedAggregationAmg::refresh_finest: not the size of the hierarchy");
+  }
+  fine_ = &K;
+  levels_.front().inv_diag = inverse_diagonal(K);
+  if (levels_.size() == 1) coarse_lu_.compute(Eigen::MatrixXd(K));
 }
 
 // One V(1,1)-cycle on level l for K_l x = b from x = 0; every loop is a
 // work-sharing loop of the calling team (team_linear_algebra.hpp).
 void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) const {
   const Level& L = levels_[l];
-  const auto n = static_cast<long>(L.A.rows());
+  const Matrix& A = op(l);
+  const auto n = static_cast<long>(A.rows());
   if (l + 1 == levels_.size()) {
 #pragma omp single
     x = coarse_lu_.solve(b);
     return;
   }
   const Real w = params_.jacobi_weight;
-#pragma omp for schedule(static)
-  for (long i = 0; i < n; ++i) x[i] = w * L.inv_diag[i] * b[i];  // pre-smoothing from 0
-  team::residual(L.A, x, b, L.r);
+  team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {  // pre-smoothing from 0
+    x.segment(i, m) = w * L.inv_diag.segment(i, m).cwiseProduct(b.segment(i, m));
+  });
+  team::residual(A, x, b, L.r);
   const Level& C = levels_[l + 1];
   team::multiply(L.R, L.r, C.b);  // restrict
   cycle(l + 1, C.b, C.x);
   team::multiply_add(L.P, C.x, x);  // prolong and correct
-  team::residual(L.A, x, b, L.r);
-#pragma omp for schedule(static)
-  for (long i = 0; i < n; ++i) x[i] += w * L.inv_diag[i] * L.r[i];  // post-smoothing
+  team::residual(A, x, b, L.r);
+  team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {  // post-smoothing
+    x.segment(i, m) += w * L.inv_diag.segment(i, m).cwiseProduct(L.r.segment(i, m));
+  });
 }
 
 double SmoothedAggregationAmg::operator_complexity() const {
   if (levels_.empty()) return 0.0;
   double total = 0;
-  for (const Level& L : levels_) total += static_cast<double>(L.A.nonZeros());
-  return total / static_cast<double>(levels_.front().A.nonZeros());
+  for (std::size_t l = 0; l < levels_.size(); ++l) total += static_cast<double>(op(l).nonZeros());
+  return total / static_cast<double>(op(0).nonZeros());
 }
 
 }  // namespace isph

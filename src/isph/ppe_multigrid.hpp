@@ -69,8 +69,12 @@ class SmoothedAggregationAmg {
   SmoothedAggregationAmg() = default;
   explicit SmoothedAggregationAmg(Parameters p) : params_(p) {}
 
-  /// Build the hierarchy of K (square, positive diagonal).
+  /// Build the hierarchy of K (square, positive diagonal). K is read, not
+  /// copied: it must outlive every apply() until the next setup.
   void setup(const Matrix& K);
+  /// Keep the hierarchy of an earlier K but smooth with this one (same size):
+  /// the set-up of one step preconditions the next ones (poisson_solver.cpp).
+  void refresh_finest(const Matrix& K);
   /// z = one V(1,1)-cycle applied to r, from z = 0: z ~ K^{-1} r. Called by
   /// every thread of a team (ppe_krylov.hpp), or outside a parallel region.
   void apply(const Vector& r, Vector& z) const { cycle(0, r, z); }
@@ -78,7 +82,7 @@ class SmoothedAggregationAmg {
   [[nodiscard]] int levels() const { return static_cast<int>(levels_.size()); }
   /// Sum of the non-zeros of every level over those of the finest (~1.3-1.6).
   [[nodiscard]] double operator_complexity() const;
-  [[nodiscard]] Eigen::Index rows() const { return levels_.empty() ? 0 : levels_.front().A.rows(); }
+  [[nodiscard]] Eigen::Index rows() const { return levels_.empty() ? 0 : op(0).rows(); }
   /// Where the time of the last set-up went [s].
   struct SetupTimes {
     double aggregation = 0, prolongation = 0, galerkin = 0, coarse = 0;
@@ -87,15 +91,17 @@ class SmoothedAggregationAmg {
 
  private:
   struct Level {
-    Matrix A;        // the operator of this level
+    Matrix A;        // the operator of this level (the finest: *fine_)
     Matrix P, R;     // to the next coarser level (empty on the coarsest), R = P^T
     Vector inv_diag;
     mutable Vector x, b, r;  // work vectors of the cycle (x, b: of the coarser levels)
   };
   void cycle(std::size_t level, const Vector& b, Vector& x) const;
+  [[nodiscard]] const Matrix& op(std::size_t l) const { return l == 0 ? *fine_ : levels_[l].A; }
 
   Parameters params_;
   std::vector<Level> levels_;
+  const Matrix* fine_ = nullptr;
   Eigen::PartialPivLU<Eigen::MatrixXd> coarse_lu_;
   SetupTimes times_;
 };

@@ -71,6 +71,18 @@ inline void multiply_add(const Matrix& A, const Vector& x, Vector& y) {
   }
 }
 
+/// f(first, length) over the blocks of [0, n), shared among the team: the
+/// body is a vector expression on segments, which Eigen vectorises.
+template <class Body>
+inline void for_blocks(Eigen::Index n, Body&& f) {
+  const auto blocks = static_cast<long>((n + kDotBlock - 1) / kDotBlock);
+#pragma omp for schedule(static)
+  for (long k = 0; k < blocks; ++k) {
+    const Eigen::Index first = k * kDotBlock;
+    f(first, std::min(n, first + kDotBlock) - first);
+  }
+}
+
 /// Block sums of a dot product, shared by the team. Two buffers, used in
 /// turn, so that a thread that runs ahead into the next dot product cannot
 /// overwrite sums another thread is still adding up.

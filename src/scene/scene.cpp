@@ -72,10 +72,14 @@ const std::vector<Key>& keys() {
        "dirichlet_on_particles (P = 0 on surface particles, §3.5), air_ghost (P = 0 on the air outside) or "
        "air_ghost_extrapolated (P = 0 half a spacing above the surface particles; E-13)"},
       {"method.surface_gradient_factor", 2.0, "-", Kind::Positive, "factor on the pressure gradient at the surface (§3.5)"},
-      {"solver.preconditioner", "jacobi", "-", Kind::Text, "BiCGSTAB preconditioner: jacobi, ilut or amg (smoothed-aggregation multigrid)"},
+      {"solver.preconditioner", "amg", "-", Kind::Text, "BiCGSTAB preconditioner: jacobi, ilut or amg (smoothed-aggregation multigrid)"},
       {"solver.tolerance", 1e-6, "-", Kind::Positive,
        "relative residual |b - A P| / |b| at which the PPE solve stops (1e-6 moves the gate's surface by 1e-7 m against 1e-9)"},
       {"solver.max_iterations", 2000, "-", Kind::Integer, "iteration limit of the PPE solve"},
+      {"solver.amg_rebuild_steps", 10, "-", Kind::Integer,
+       "amg: reuse the multigrid set-up for at most this many steps (sooner if the iterations grow)"},
+      {"solver.amg_rebuild_steps", 10, "-", Kind::Integer,
+       "amg: reuse the multigrid set-up for at most this many steps (sooner if the iterations grow)"},
       {"run.penetration_limit", 0, "-", Kind::Integer, "fluid particles allowed inside walls before the run fails"},
       {"run.outside_limit", 0, "-", Kind::Integer, "fluid particles allowed outside the domain (not through the outflow) before the run fails"},
       {"output.station_spacing", 0.0035, "m", Kind::Positive, "spacing of the free-surface stations"},
@@ -215,6 +219,9 @@ void validate(const Scene& s, const Reporter& r) {
   check_name(r, "walls.repulsion_from", s.text("walls.repulsion_from"), repulsion_from_name);
   check_name(r, "method.free_surface_pressure", s.text("method.free_surface_pressure"), free_surface_pressure_from_name);
   check_name(r, "solver.preconditioner", s.text("solver.preconditioner"), ppe_preconditioner_from_name);
+  for (const char* key : {"solver.max_iterations", "solver.amg_rebuild_steps"}) {
+    if (s.values.at(key).get<long long>() < 1) r.fail(key, "must be at least 1");
+  }
   const std::string projection = s.text("method.projection");
   if (projection != "divergence_free" && projection != "density_invariant") {
     r.fail("method.projection", "unknown projection '" + projection + "' (known: divergence_free, density_invariant)");
@@ -310,6 +317,8 @@ SceneSetup build_setup(const Scene& s) {
   p.ppe.preconditioner = ppe_preconditioner_from_name(s.text("solver.preconditioner"));
   p.ppe.tolerance = s.number("solver.tolerance");
   p.ppe.max_iterations = s.values.at("solver.max_iterations").get<int>();
+  p.ppe.amg_rebuild_steps = s.values.at("solver.amg_rebuild_steps").get<int>();
+  p.ppe.amg_rebuild_steps = s.values.at("solver.amg_rebuild_steps").get<int>();
   p.free_surface.criterion = free_surface_criterion_from_name(s.text("method.free_surface"));
   p.free_surface.beta = s.number("method.beta");
   p.free_surface.position_divergence_threshold = s.number("method.position_divergence_threshold");
