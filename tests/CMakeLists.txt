@@ -23,8 +23,11 @@ if(ISPH_WITH_HYPRE)  # the BoomerAMG backend (src/CMakeLists.txt)
   target_sources(isph_unit_tests PRIVATE ppe_solver_hypre_test.cpp)
 endif()
 target_compile_definitions(isph_unit_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# ctest -j2 runs two test processes on two cores: a short OpenMP spin, so
+# that a thread waiting at a barrier does not starve the other process
+# (src/cli/openmp_wait.hpp; the programs set it themselves).
 gtest_discover_tests(isph_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
-                     DISCOVERY_TIMEOUT 60)
+                     ENVIRONMENT "GOMP_SPINCOUNT=10000" DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user runs it (label unit: a few seconds).
 add_executable(isph_cli_tests cli_test.cpp)

@@ -108,9 +108,11 @@ TEST(Multigrid, HierarchyCoarsensWithoutFillSec4) {
 }
 
 // Property: the solve is the same bit for bit at one and two threads (the
-// dot products are summed over fixed blocks, team_linear_algebra.hpp).
+// dot products are summed over fixed blocks, team_linear_algebra.hpp). The
+// tank is large enough for the solve to run as a team of two.
 TEST(Multigrid, SameBitsAtOneAndTwoThreads) {
-  const TankPpe t(0.00175);
+  const TankPpe t(0.001);
+  ASSERT_GE(t.K.rows(), kTeamSolveMinRows);
   team::Vector x1, x2;
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);

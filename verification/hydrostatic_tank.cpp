@@ -102,6 +102,7 @@ configuration); those lines report, they do not decide.
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/geometry.hpp"
 #include "isph/simulation.hpp"
 
@@ -214,6 +215,7 @@ Run run(const std::string& projection, const std::string& laplacian, Real dx,
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows line by line under ctest
   bool quick = false, ghost = false;
   std::string csv_path;

@@ -54,6 +54,7 @@ So we refine in two ways:
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/kernel.hpp"
 #include "isph/lattice.hpp"
 #include "isph/neighbour_search.hpp"
@@ -134,6 +135,7 @@ Real order(Real coarse, Real fine) { return std::log2(coarse / fine); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows line by line under ctest
   std::string csv_path;
   for (int a = 1; a < argc; ++a) {

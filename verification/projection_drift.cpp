@@ -44,6 +44,7 @@ mark of a chaotic free-surface flow rather than of a scheme error. Up to
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/geometry.hpp"
 #include "isph/simulation.hpp"
 
@@ -89,6 +90,7 @@ std::vector<Separation> separations(Real dt, const std::vector<Real>& times) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows line by line under ctest
   std::string csv_path;
   for (int k = 1; k < argc; ++k) {

@@ -44,6 +44,7 @@ and factor 1: -825, -44, -1613, -4214 s^-2, largest eigenvalue -804: stable.
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/boundaries.hpp"
 #include "isph/free_surface_pressure.hpp"
 #include "isph/geometry.hpp"
@@ -91,6 +92,7 @@ Accel solve(const IsphParameters& p, const BoundaryMap& map, ParticleSet& s, Rea
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   IsphParameters p;
   for (int a = 1; a + 1 < argc; a += 2) {  // --free-surface-pressure NAME, --surface-gradient-factor F
     const std::string key = argv[a];

@@ -19,6 +19,7 @@
 #include <string>
 #include <thread>
 
+#include "cli/openmp_wait.hpp"
 #include "io/output.hpp"
 #include "reproduce.hpp"
 
@@ -78,6 +79,7 @@ std::string cpu_model() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   if (argc < 2) {
     std::fprintf(stderr, "%s", kUsage);

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/geometry.hpp"
 #include "isph/governing_equations.hpp"
 #include "isph/kernel.hpp"
@@ -111,7 +112,8 @@ void gate_demo(const char* projection) {
 }
 }  // namespace
 
-int main() {
+int main(int, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   core_demo();
   std::printf("\n2. The gate of §6.1 (geometry: errata E-14), opened at t = 0, to t = 0.14 s\n");
   for (const char* projection : {"divergence_free", "density_invariant"}) gate_demo(projection);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "scene/run_scene.hpp"
 
 
@@ -127,6 +128,7 @@ int run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   Args a;
   std::string error;
   if (!parse_args(argc, argv, a, error)) {

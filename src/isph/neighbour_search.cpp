@@ -96,6 +96,15 @@ void CellLinkedList::build(std::span<const Real> x, std::span<const Real> y) {
   counts_to_offsets(cell_start_);
   std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<Index>(i);
+  // The positions in cell order: the search reads the candidates of a
+  // stencil row from consecutive memory (the same numbers, so the same
+  // neighbours in the same order as reading x[j], y[j]).
+  sorted_x_.resize(n);
+  sorted_y_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    sorted_x_[k] = x[sorted_[k]];
+    sorted_y_[k] = y[sorted_[k]];
+  }
 }
 
 template <class Visit>
@@ -113,8 +122,7 @@ void CellLinkedList::visit_neighbours(std::size_t i, std::span<const Real> x,
     const std::size_t first = cell_start_[x0 + nx_ * by];
     const std::size_t last = cell_start_[x1 + nx_ * by + 1];
     for (std::size_t k = first; k < last; ++k) {
-      const Index j = sorted_[k];
-      if (j != i && within_support(xi, yi, x[j], y[j], support2)) visit(j);
+      if (within_support(xi, yi, sorted_x_[k], sorted_y_[k], support2) && sorted_[k] != i) visit(sorted_[k]);
     }
   }
 }
@@ -135,14 +143,32 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
 #pragma omp parallel
   {
     std::vector<Index>& mine = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    mine.clear();
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t begin = m * t / threads, end = m * (t + 1) / threads;
+    const Real support2 = support_ * support_;
+    std::size_t count = 0;  // entries of `mine` in use (its size is the capacity)
     for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t before = mine.size();
-      visit_neighbours(i, x, y, [&mine](Index j) { mine.push_back(j); });
-      out.offset[i] = static_cast<Index>(mine.size() - before);
+      const std::size_t before = count;
+      const std::size_t c = cell_of_[i];
+      const std::size_t cx = c % nx_, cy = c / nx_;
+      const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx_ - 1);
+      const std::size_t y0 = cy > 0 ? cy - 1 : 0, y1 = std::min(cy + 1, ny_ - 1);
+      const Real xi = x[i], yi = y[i];
+      for (std::size_t by = y0; by <= y1; ++by) {
+        const std::size_t first = cell_start_[x0 + nx_ * by];
+        const std::size_t last = cell_start_[x1 + nx_ * by + 1];
+        if (mine.size() < count + (last - first)) mine.resize(2 * (count + (last - first)) + 1024);
+        Index* dst = mine.data();
+        // Branch-free: every candidate is written, and the end moves on only
+        // for a neighbour (about a third of them: a branch would mispredict).
+        for (std::size_t k = first; k < last; ++k) {
+          const Index j = sorted_[k];
+          dst[count] = j;
+          count += static_cast<std::size_t>(within_support(xi, yi, sorted_x_[k], sorted_y_[k], support2) & (j != i));
+        }
+      }
+      out.offset[i] = static_cast<Index>(count - before);
     }
 #pragma omp barrier
 #pragma omp single
@@ -150,7 +176,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
       counts_to_offsets(out.offset);
       out.index.resize(out.offset[n]);
     }
-    if (end > begin) std::copy(mine.begin(), mine.end(), out.index.begin() + out.offset[begin]);
+    if (end > begin) std::copy_n(mine.begin(), count, out.index.begin() + out.offset[begin]);
   }
 }
 

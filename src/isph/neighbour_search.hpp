@@ -95,6 +95,7 @@ class CellLinkedList {
   std::vector<Index> cell_start_;  // ncells + 1
   std::vector<Index> sorted_;      // particle indices ordered by cell
   std::vector<Index> cell_of_;     // flat cell index of each particle
+  std::vector<Real> sorted_x_, sorted_y_;  // positions in the order of sorted_
   // One neighbour buffer per thread, kept between calls (no allocation per
   // step); find_neighbours is therefore not safe to call concurrently.
   mutable std::vector<std::vector<Index>> scratch_;

@@ -56,6 +56,13 @@ class JacobiPreconditioner {
   team::Vector inv_diag_;
 };
 
+/// Below this many unknowns the solve runs on one thread: a BiCGSTAB
+/// iteration with its multigrid cycles has some 50 barriers, and at the
+/// gate's 2e3 unknowns the work between two barriers (about 10 us) is too
+/// little to pay for a barrier, let alone for one whose other thread has been
+/// descheduled by a busy core (REPORT.md, Performance).
+inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
+
 /// Solve K x = b to |b - K x| <= tol |b| from the guess in x, with the
 /// preconditioner M (set up for K); at most max_iterations iterations.
 template <class Preconditioner>
@@ -70,7 +77,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
   v.setZero();
   Real b_norm2 = 0, r_norm2 = 0;  // written once, by one thread
   int iterations = 0;
-#pragma omp parallel
+#pragma omp parallel if (n >= kTeamSolveMinRows)
   {
     int turn = 0;
     const Real bn2 = team::dot(scratch, turn, b, b);  // every thread gets the same value

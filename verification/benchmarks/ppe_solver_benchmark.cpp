@@ -39,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/geometry.hpp"
 #include "isph/ppe_krylov.hpp"
 #include "isph/ppe_multigrid.hpp"
@@ -303,6 +304,7 @@ void tank_benchmark(double tol, int repeat) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   double tol = 1e-6, min_n = 0, max_n = 1e6;
   int repeat = 3;
   bool reuse = false, tank = false;

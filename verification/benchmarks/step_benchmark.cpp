@@ -16,12 +16,14 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "cli/openmp_wait.hpp"
 #include "isph/geometry.hpp"
 #include "isph/simulation.hpp"
 
 using namespace isph;
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const int steps = argc > 1 ? std::atoi(argv[1]) : 50;
   const PpePreconditioner preconditioner =
