@@ -23,8 +23,18 @@ We store the matrix with the sign flipped (a_ij < 0, so -A has a positive
 diagonal) in Eigen's compressed row storage, built in place in two parallel
 passes with no allocation per pair. The matrix is not symmetric (the dummy
 substitution and Eq. (28)'s 1/rho_i^2 break the symmetry), so we solve with
-BiCGSTAB, warm-started from the previous pressure, with a Jacobi (diagonal)
-or incomplete-LU (ILUT) preconditioner chosen by name.
+BiCGSTAB (ppe_krylov.hpp), warm-started from the previous pressure, to a
+relative residual of 1e-6 (`solver.tolerance`), with a preconditioner chosen
+by name (`solver.preconditioner`):
+- `amg`, the default: smoothed-aggregation multigrid (ppe_multigrid.hpp),
+  whose iteration count does not grow with N (6-8 from 2e3 to 1e5 unknowns,
+  where Jacobi needs 72-490). Its set-up is reused over steps, so the rows
+  must keep their order from one step to the next: with `amg` every
+  non-dummy particle has a row, a surface particle's the identity row
+  P_i = 0, b_i = 0 (decoupled: no interior row has its column), which leaves
+  the pressure the same and the row numbering stable;
+- `jacobi`: the diagonal; the rows are then the unknowns alone;
+- `ilut`: Eigen's incomplete LU, refactorised every step (slow; a reference).
 
 Two failures are reported, never papered over (no noise is added to make a
 matrix invertible):
