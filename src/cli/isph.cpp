@@ -92,8 +92,11 @@ int info(const Args& a) {
   const double v = 2.0 * std::sqrt(std::abs(s.params.fluid.g.y) * p.scene.number("geometry.depth"));
   const auto steps = static_cast<long>(std::ceil(s.end_time / dt - 1e-9));
   const std::size_t n = p.particles.size();
-  // Storage, neighbour list, PPE matrix and scratch: about 900 bytes a particle.
-  const double mib = 900.0 * static_cast<double>(n) / (1024.0 * 1024.0);
+  // Peak resident memory measured with /usr/bin/time -v at one thread: 1066
+  // bytes a particle for the tank at rest at 1.01e6 particles (multigrid;
+  // particles, neighbour list, PPE matrix and hierarchy, scratch), and more
+  // per particle below 1e5, where the program's fixed few MiB count.
+  const double mib = (1066.0 * static_cast<double>(n) + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
   std::printf("scene %s (%s)\n", a.scene.c_str(), p.scene.text("name").c_str());
   std::printf("particles: %zu fluid, %zu wall, %zu dummy, %zu in all\n", p.fluid, p.wall, p.dummy, n);
   std::printf("dx = %g m, h = %g m, dt = %g s%s\n", dx, s.params.h(), dt,

@@ -142,8 +142,10 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
   // two passes, at half the distance tests.
 #pragma omp parallel
   {
-    std::vector<Index>& mine = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+    // One thread fills the list itself: no second copy of it.
+    std::vector<Index>& mine =
+        threads == 1 ? out.index : scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t begin = m * t / threads, end = m * (t + 1) / threads;
     const Real support2 = support_ * support_;
@@ -158,7 +160,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
       for (std::size_t by = y0; by <= y1; ++by) {
         const std::size_t first = cell_start_[x0 + nx_ * by];
         const std::size_t last = cell_start_[x1 + nx_ * by + 1];
-        if (mine.size() < count + (last - first)) mine.resize(2 * (count + (last - first)) + 1024);
+        if (mine.size() < count + (last - first)) mine.resize((count + (last - first)) * 5 / 4 + 1024);
         Index* dst = mine.data();
         // Branch-free: every candidate is written, and the end moves on only
         // for a neighbour (about a third of them: a branch would mispredict).
@@ -176,7 +178,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
       counts_to_offsets(out.offset);
       out.index.resize(out.offset[n]);
     }
-    if (end > begin) std::copy_n(mine.begin(), count, out.index.begin() + out.offset[begin]);
+    if (threads > 1 && end > begin) std::copy_n(mine.begin(), count, out.index.begin() + out.offset[begin]);
   }
 }
 

@@ -37,21 +37,32 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
         slot_offset_[static_cast<std::size_t>(r)] +
         static_cast<int>(nl.of(particle_of_[static_cast<std::size_t>(r)]).size()) + 1;
   }
-  slots_.resize(static_cast<std::size_t>(slot_offset_.back()));
   row_count_.assign(static_cast<std::size_t>(rows), 0);
   anchored_.assign(static_cast<std::size_t>(rows), 0);
+  // Each row is built in a small buffer of its thread, then written into the
+  // matrix's own arrays at an upper bound of its position (|N(i)| + 1
+  // entries); one pass then closes the gaps. No second copy of the matrix.
+  A_.resize(rows, rows);
+  A_.resizeNonZeros(slot_offset_.back());
+  int* inner = A_.innerIndexPtr();
+  Real* values = A_.valuePtr();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel
+  {
+  std::vector<std::pair<int, Real>> buffer;
+#pragma omp for schedule(static)
   for (int r = 0; r < rows; ++r) {
     const auto ru = static_cast<std::size_t>(r);
     const Index i = particle_of_[ru];
-    auto* row = slots_.data() + slot_offset_[ru];
     if (dirichlet_rows && s.free_surface[i]) {  // P_i = 0, decoupled
-      row[0] = {r, 1.0};
+      inner[slot_offset_[ru]] = r;
+      values[slot_offset_[ru]] = 1.0;
       row_count_[ru] = 1;
       anchored_[ru] = 1;
       continue;
     }
+    buffer.resize(nl.of(i).size() + 1);
+    auto* row = buffer.data();
     int count = 0;
     Real diag = 0;
     bool anchored = false;
@@ -109,27 +120,27 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
         row[merged++] = row[k];
       }
     }
+    for (int k = 0; k < merged; ++k) {
+      inner[slot_offset_[ru] + k] = row[k].first;
+      values[slot_offset_[ru] + k] = row[k].second;
+    }
     row_count_[ru] = merged;
     anchored_[ru] = anchored ? 1 : 0;
   }
+  }
 
-  // Compact the rows into Eigen's compressed row storage.
-  const int nnz = std::accumulate(row_count_.begin(), row_count_.end(), 0);
-  A_.resize(rows, rows);
-  A_.resizeNonZeros(nnz);
+  // Close the gaps: row r moves left from its upper-bound slot to its place.
   int* outer = A_.outerIndexPtr();
-  int* inner = A_.innerIndexPtr();
-  Real* values = A_.valuePtr();
   outer[0] = 0;
-  for (int r = 0; r < rows; ++r) outer[r + 1] = outer[r] + row_count_[static_cast<std::size_t>(r)];
-#pragma omp parallel for schedule(static)
   for (int r = 0; r < rows; ++r) {
-    const auto* row = slots_.data() + slot_offset_[static_cast<std::size_t>(r)];
-    for (int k = 0; k < row_count_[static_cast<std::size_t>(r)]; ++k) {
-      inner[outer[r] + k] = row[k].first;
-      values[outer[r] + k] = row[k].second;
+    const auto ru = static_cast<std::size_t>(r);
+    outer[r + 1] = outer[r] + row_count_[ru];
+    if (outer[r] != slot_offset_[ru]) {
+      std::copy_n(inner + slot_offset_[ru], row_count_[ru], inner + outer[r]);
+      std::copy_n(values + slot_offset_[ru], row_count_[ru], values + outer[r]);
     }
   }
+  A_.resizeNonZeros(outer[rows]);
 }
 
 void PressurePoissonSolver::check_anchors(const ParticleSet& s) const {

@@ -140,7 +140,6 @@ class PressurePoissonSolver {
   std::vector<char> anchored_;      // row touches a Dirichlet value
   // Scratch reused between steps.
   std::vector<int> slot_offset_, row_count_;
-  std::vector<std::pair<int, Real>> slots_;
   Eigen::VectorXd b_, x_;
   JacobiPreconditioner jacobi_;
   SmoothedAggregationAmg amg_;

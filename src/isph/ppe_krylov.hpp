@@ -70,7 +70,8 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
                       const Preconditioner& M, Real tol, int max_iterations) {
   const Eigen::Index n = K.rows();
   KrylovReport report;
-  team::Vector r(n), r0(n), p(n), v(n), y(n), s(n), z(n), t(n);
+  team::Vector r(n), r0(n), p(n), v(n), y(n), z(n), t(n);
+  team::Vector& s = r;  // s = r - alpha v overwrites r, which is not read again before r = s - omega t
   team::DotScratch scratch;
   scratch.reserve(n);
   p.setZero();
@@ -111,7 +112,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
       alpha = rho / team::dot(scratch, turn, r0, v);
       const Real s_norm2 = scratch.reduce(n, turn, [&](Eigen::Index first, Eigen::Index last) {
         const Eigen::Index len = last - first;
-        s.segment(first, len) = r.segment(first, len) - alpha * v.segment(first, len);
+        s.segment(first, len) -= alpha * v.segment(first, len);
         return s.segment(first, len).squaredNorm();
       });
       if (s_norm2 <= target2) {  // converged half way: x += alpha y
@@ -127,7 +128,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
       rn2 = scratch.reduce(n, turn, [&](Eigen::Index first, Eigen::Index last) {
         const Eigen::Index len = last - first;
         x.segment(first, len) += alpha * y.segment(first, len) + omega * z.segment(first, len);
-        r.segment(first, len) = s.segment(first, len) - omega * t.segment(first, len);
+        r.segment(first, len) -= omega * t.segment(first, len);  // r is s
         return r.segment(first, len).squaredNorm();
       });
       if (omega == 0.0) break;  // stagnation

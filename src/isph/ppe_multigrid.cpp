@@ -98,42 +98,49 @@ Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
   const int* outer = K.outerIndexPtr();
   const int* inner = K.innerIndexPtr();
   const Real* value = K.valuePtr();
-  std::vector<int> row_start(static_cast<std::size_t>(n) + 1, 0);
-  std::vector<std::pair<int, Real>> entries(static_cast<std::size_t>(outer[n]));
-  std::vector<int> row_count(static_cast<std::size_t>(n), 0);
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    auto* row = entries.data() + outer[i];
-    int c = 0;
+  // Row i of P into `row` (sorted by column); returns its length.
+  auto build_row = [&](int i, std::vector<std::pair<int, Real>>& row) {
+    row.clear();
     const Real scale = -omega * inv_diag[i];
     for (int k = outer[i]; k < outer[i + 1]; ++k) {
       const int a = agg[static_cast<std::size_t>(inner[k])];
       if (a < 0) continue;  // an isolated row: no column of P
       Real v = scale * value[k];
       if (inner[k] == i) v += 1.0;  // P0's 1 in column agg(i)
-      int m = 0;
-      while (m < c && row[m].first != a) ++m;
-      if (m < c) {
+      std::size_t m = 0;
+      while (m < row.size() && row[m].first != a) ++m;
+      if (m < row.size()) {
         row[m].second += v;
       } else {
-        row[c++] = {a, v};
+        row.emplace_back(a, v);
       }
     }
-    std::sort(row, row + c, [](const auto& l, const auto& r) { return l.first < r.first; });
-    row_count[static_cast<std::size_t>(i)] = c;
-  }
-  for (int i = 0; i < n; ++i) {
-    row_start[static_cast<std::size_t>(i) + 1] = row_start[static_cast<std::size_t>(i)] + row_count[static_cast<std::size_t>(i)];
-  }
+    std::sort(row.begin(), row.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    return static_cast<int>(row.size());
+  };
+  // Two passes, count then fill, so that P is allocated at its exact size
+  // (a buffer at the size of K would be the largest array of the set-up).
   Matrix P(n, coarse);
-  P.resizeNonZeros(row_start.back());
-  std::copy(row_start.begin(), row_start.end(), P.outerIndexPtr());
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    const auto* row = entries.data() + outer[i];
-    for (int m = 0; m < row_count[static_cast<std::size_t>(i)]; ++m) {
-      P.innerIndexPtr()[row_start[static_cast<std::size_t>(i)] + m] = row[m].first;
-      P.valuePtr()[row_start[static_cast<std::size_t>(i)] + m] = row[m].second;
+  int* po = P.outerIndexPtr();
+  po[0] = 0;
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, Real>> row;
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) po[i + 1] = build_row(i, row);
+  }
+  for (int i = 0; i < n; ++i) po[i + 1] += po[i];
+  P.resizeNonZeros(po[n]);
+#pragma omp parallel
+  {
+    std::vector<std::pair<int, Real>> row;
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const int c = build_row(i, row);
+      for (int m = 0; m < c; ++m) {
+        P.innerIndexPtr()[po[i] + m] = row[static_cast<std::size_t>(m)].first;
+        P.valuePtr()[po[i] + m] = row[static_cast<std::size_t>(m)].second;
+      }
     }
   }
   return P;
@@ -241,6 +248,9 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
   if (K.rows() != K.cols()) throw std::invalid_argument("SmoothedAggregationAmg: the matrix is not square");
   times_ = {};
   fine_ = &K;  // level 0 reads the caller's matrix (no copy)
+  // Room for every level up front: growing the vector would copy the levels
+  // (their matrices), the largest allocation of a set-up (heaptrack).
+  levels_.reserve(static_cast<std::size_t>(params_.max_levels));
   levels_.resize(1);
   levels_.front().A.resize(0, 0);
   std::size_t l = 0;
@@ -250,8 +260,10 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       const Matrix& A = op(l);
       fine.inv_diag = inverse_diagonal(A);
       const auto n = static_cast<int>(A.rows());
-      fine.x.resize(n);
-      fine.b.resize(n);
+      if (l > 0) {  // the finest level's x and b are the caller's
+        fine.x.resize(n);
+        fine.b.resize(n);
+      }
       fine.r.resize(n);
       if (n <= params_.coarse_size || static_cast<int>(levels_.size()) >= params_.max_levels) break;
       auto t0 = std::chrono::steady_clock::now();
@@ -266,7 +278,10 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       times_.prolongation += seconds_since(t0);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    Matrix Ac = sparse_product(levels_[l].R, sparse_product(op(l), levels_[l].P));
+    // (R K) P rather than R (K P): R K has a row per coarse node, about a
+    // ninth of the rows of K P, so the product is cheaper and its temporary
+    // the smaller by as much.
+    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l)), levels_[l].P);
     times_.galerkin += seconds_since(t0);
     if (levels_.size() == l + 1) levels_.emplace_back();
     ++l;

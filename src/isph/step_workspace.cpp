@@ -107,10 +107,14 @@ PpeReport StepWorkspace::solve_pressure() {
 
 void StepWorkspace::correct_velocity(Real dt) {
   const auto t0 = Clock::now();
-  resize_all(s_.size(), gx_, gy_);
-  pressure_gradient_with_walls(s_, nl_, kernel_, map_, gx_, gy_);  // (1/rho*) grad P
+  // (1/rho*) grad P goes into the acceleration arrays: a was read by the
+  // velocity prediction and is computed anew at the next step.
+  auto& grad_x = ax_;
+  auto& grad_y = ay_;
+  resize_all(s_.size(), grad_x, grad_y);
+  pressure_gradient_with_walls(s_, nl_, kernel_, map_, grad_x, grad_y);  // (1/rho*) grad P
   if (has_air_ghosts(params_.ppe.free_surface_pressure)) {
-    add_air_ghost_gradient(s_, nl_, kernel_, gx_, gy_, params_.ppe.free_surface_pressure,
+    add_air_ghost_gradient(s_, nl_, kernel_, grad_x, grad_y, params_.ppe.free_surface_pressure,
                            params_.dx);  // the air (E-13)
   }
   for (std::size_t i = 0; i < s_.size(); ++i) {
@@ -118,8 +122,8 @@ void StepWorkspace::correct_velocity(Real dt) {
     // §3.5: a one-sided neighbourhood sees about half the gradient (with
     // air_ghost the air term completes it; the factor is the scene's).
     const Real factor = s_.free_surface[i] ? params_.surface_gradient_factor : 1.0;
-    s_.vx[i] -= dt * factor * gx_[i];  // Eqs. (13)-(14), (21)-(22)
-    s_.vy[i] -= dt * factor * gy_[i];
+    s_.vx[i] -= dt * factor * grad_x[i];  // Eqs. (13)-(14), (21)-(22)
+    s_.vy[i] -= dt * factor * grad_y[i];
   }
   timings.update += since(t0);
 }

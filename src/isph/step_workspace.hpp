@@ -97,7 +97,7 @@ class StepWorkspace {
   CellLinkedList cells_;
   NeighbourList nl_;
   PressurePoissonSolver ppe_;
-  std::vector<Real> rho_sum_, x0_, y0_, vx0_, vy0_, ax_, ay_, source_, gx_, gy_;
+  std::vector<Real> rho_sum_, x0_, y0_, vx0_, vy0_, ax_, ay_, source_;  // ax_, ay_ also hold grad P
 };
 
 }  // namespace isph
