@@ -2,8 +2,10 @@
 #   make reproduce           every target at the paper's resolution, figures, REPORT.md
 #   ctest -L reproduce       the quick mode of every target (coarse; no plotting)
 add_executable(isph-reproduce src/main.cpp src/book.cpp src/targets_method.cpp src/targets_flow.cpp
-                              src/targets_equivalence.cpp)
+                              src/targets_equivalence.cpp src/targets_performance.cpp)
 target_link_libraries(isph-reproduce PRIVATE isph_scene isph_flags)
+# The performance target's scaling sweep is the measurement of the scaling benchmark.
+target_include_directories(isph-reproduce PRIVATE ${PROJECT_SOURCE_DIR}/verification/benchmarks)
 target_compile_definitions(isph-reproduce PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The report is part of the source tree (reproduce/REPORT.md, figures in reproduce/output/):

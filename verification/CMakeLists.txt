@@ -36,6 +36,12 @@ set_tests_properties(verification.projection_drift PROPERTIES LABELS verificatio
 add_executable(step_benchmark benchmarks/step_benchmark.cpp)
 target_link_libraries(step_benchmark PRIVATE isph isph_flags)
 
+# Time per step against N (1e3 ... 1e6 particles), tank at rest and the gate
+# refined, per PPE preconditioner, with the fitted exponent (prints, decides nothing).
+add_executable(scaling_benchmark benchmarks/scaling_benchmark.cpp)
+target_link_libraries(scaling_benchmark PRIVATE isph_scene isph_flags)
+target_compile_definitions(scaling_benchmark PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The VOF reference (issue 5): case generator and surface extractor.
 add_executable(vof_case vof/vof_case.cpp)
 target_link_libraries(vof_case PRIVATE isph_scene isph_flags)

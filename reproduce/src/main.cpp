@@ -9,6 +9,7 @@
 //   isph-reproduce list
 //       the targets and the paper artefacts they regenerate
 #include <omp.h>
+#include <sys/utsname.h>
 
 #include <chrono>
 #include <cmath>
@@ -47,6 +48,7 @@ std::vector<Target> all_targets() {
   std::vector<Target> t = method_targets();
   for (auto& x : flow_targets()) t.push_back(std::move(x));
   for (auto& x : equivalence_targets()) t.push_back(std::move(x));
+  for (auto& x : performance_targets()) t.push_back(std::move(x));
   return t;
 }
 
@@ -65,6 +67,11 @@ double load_average() {
   double l = NAN;
   in >> l;
   return l;
+}
+
+std::string host_name() {
+  utsname u{};
+  return uname(&u) == 0 ? std::string(u.nodename) : std::string("unknown host");
 }
 
 std::string cpu_model() {
@@ -141,6 +148,8 @@ int main(int argc, char** argv) {
     ctx.vof = source / "verification" / "vof" / "reference";
     ctx.book = &book;
     if (quick) ctx.base_overrides = manifest["quick"]["overrides"].get<std::vector<std::string>>();
+    ctx.quick = quick;
+    ctx.machine = cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores, host " + host_name();
     fs::create_directories(out);
     const double load = load_average();
     const auto t0 = std::chrono::steady_clock::now();

@@ -88,6 +88,10 @@ struct Context {
   ResultBook* book = nullptr;
   /// Overrides every run gets (quick mode: the coarse spacing).
   std::vector<std::string> base_overrides;
+  /// --quick: targets that measure more than the paper's runs (performance) scale themselves down.
+  bool quick = false;
+  /// The machine, for numbers that depend on it: "CPU, cores, host".
+  std::string machine;
   /// Run a scene once per process (by name), into OUT/runs/<name>.
   const Run& run(const std::string& name, const std::string& scene_file,
                  const std::vector<std::string>& overrides = {});
@@ -105,6 +109,7 @@ struct Target {
 [[nodiscard]] std::vector<Target> method_targets();      ///< Figs. 1-3
 [[nodiscard]] std::vector<Target> flow_targets();        ///< Figs. 4-10, Tables 1-2
 [[nodiscard]] std::vector<Target> equivalence_targets();  ///< the claim of §5
+[[nodiscard]] std::vector<Target> performance_targets();  ///< speed: dam break, scaling, PPE tolerance (issue 11)
 
 /// REPORT.md from the results (figures embedded where the PNG exists).
 [[nodiscard]] std::string report_markdown(const nlohmann::json& results, const fs::path& out);

@@ -1,0 +1,294 @@
+/**
+# Performance: the speed of the suite, reported beside its peers
+
+Not an artefact of the paper (its Table 1 gives one wall time, target
+`table1`): issue 11 asks how fast the suite is against the fastest
+implicit SPH, how its cost grows with N, and what the PPE tolerance buys.
+Speed is only ever reported (every comparison of this target is of kind
+"report"); its quick ranges check that the pipeline produced finite,
+physical numbers, never a speed.
+
+Everything here runs on ONE OpenMP thread (omp_set_num_threads(1) for the
+duration of the target, restored after): the peers' numbers are for one
+core, and one thread is also the measurement least disturbed by another
+process on a shared two-core machine (two OpenMP threads wait at every
+barrier of the PPE for the slower core). The 1-minute load average at the
+start and end of the target is written beside the numbers.
+
+1. *The dam break of Koshizuka & Oka (1996)*, ko_dam_break.json: a 1 m x 2 m
+   column in a 4 m closed tank, dx = 0.02 m, C = 0.4, to 0.5 s: the
+   benchmark peers publish. Run with the multigrid (amg, the default) and
+   with the Jacobi preconditioner: wall time (run.json, as Table 1), steps,
+   microseconds per particle-step, PPE iterations per step, and the density
+   error index of Eq. (24) in both forms (steps.csv: the continuity density
+   of Eq. (20) with rho_{t+1}, and the summation density of Eq. (2)) over
+   the interior, as the largest |E_d| over the run and at the end. The
+   peers: SPlisHSPlasH's DFSPH 1.9 s and DualSPHysics's WCSPH 31.7 s on one
+   core of this kind of machine; the issue's baseline of the suite 11.2 s.
+2. *A small scaling sweep*: the tank at rest (step_scaling.hpp, the same
+   measurement as verification/benchmarks/scaling_benchmark.cpp, which goes
+   to 1e6 particles) at four spacings up to about 4e4 particles, 2 warm-up
+   and 10 timed steps each, both preconditioners; the least-squares
+   exponent p of t_step ~ N^p. OUT/performance/scaling.csv.
+3. *The PPE tolerance on the gate*, gate.json with solver.tolerance in
+   {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8} against 1e-10 as the reference: the
+   RMS difference of the free-surface profiles at t = 0.14 s
+   (profile_rms_difference, the measure of Table 2), the mean PPE
+   iterations per step, and the wall time. OUT/performance/tolerance.csv.
+Quick mode (--quick): the dam break at dx = 0.05 m, the sweep at three
+coarse spacings (5 timed steps), the tolerance study at the quick spacing
+of every target (manifest "quick").
+*/
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "isph/flow_diagnostics.hpp"
+#include "reproduce.hpp"
+#include "step_scaling.hpp"
+
+namespace isph::reproduce {
+namespace {
+
+// The peers' wall times for the dam break on one core (issue 11).
+constexpr double kDfsphSeconds = 1.9;         // SPlisHSPlasH, DFSPH
+constexpr double kDualSphysicsSeconds = 31.7;  // DualSPHysics, WCSPH
+constexpr double kBaselineSeconds = 11.2;     // this suite when issue 11 was opened
+
+double load_average_1min() {
+  std::ifstream in("/proc/loadavg");
+  double l = NAN;
+  in >> l;
+  return l;
+}
+
+std::string fixed(double v, int digits) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+std::string general(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+std::string tolerance_tag(double tol) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%.0e", tol);  // 1e-02
+  std::string s = b;
+  // "1e-02" -> "1e-2" (the ids of the manifest)
+  const auto e = s.find("e-0");
+  if (e != std::string::npos) s.erase(e + 2, 1);
+  return s;
+}
+
+// Sets the OpenMP threads for the lifetime of the object, then restores them.
+class OneThread {
+ public:
+  OneThread() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~OneThread() { omp_set_num_threads(previous_); }
+  OneThread(const OneThread&) = delete;
+  OneThread& operator=(const OneThread&) = delete;
+
+ private:
+  int previous_;
+};
+
+// ------------------------------------------------------------ 1. the dam break
+
+void dam_break(Context& ctx) {
+  std::ostringstream remark;
+  // Quick: a coarse column (20 x 40 fluid particles); the runner's quick
+  // overrides come first, the coarse spacing after them wins.
+  const std::vector<std::string> quick_spacing =
+      ctx.quick ? std::vector<std::string>{"numerics.dx=0.05"} : std::vector<std::string>{};
+  double wall[2] = {NAN, NAN};
+  int k = 0;
+  for (const std::string solver : {"amg", "jacobi"}) {
+    std::vector<std::string> sets = quick_spacing;
+    sets.push_back("solver.preconditioner=" + solver);
+    const Run& r = ctx.run("performance_ko_" + solver, "ko_dam_break.json", sets);
+    const auto& j = r.run_json;
+    const double n = j["particles"]["initial"].get<double>();
+    const double steps = j["steps"].get<double>();
+    const double seconds = j["wall_time_s"].get<double>();
+    const Table s = read_csv(r.dir / "steps.csv");
+    double continuity_max = 0, summation_max = 0, iterations = 0;
+    for (std::size_t i = 0; i < s.rows(); ++i) {
+      continuity_max = std::max(continuity_max, std::abs(s["Ed_interior_continuity"][i]));
+      summation_max = std::max(summation_max, std::abs(s["Ed_interior_summation"][i]));
+      iterations += s["ppe_iterations"][i];
+    }
+    const bool completed = r.outcome.status == RunOutcome::Status::Completed && s.rows() > 0;
+    const std::string id = "ko_" + solver + "_";
+    if (k == 0) {
+      ctx.book->record("performance", "ko_points_all", n);
+      ctx.book->record("performance", "ko_points_fluid", j["particles"]["fluid"].get<double>());
+    }
+    ctx.book->record("performance", id + "reached_time", r.outcome.simulated_time);
+    ctx.book->record("performance", id + "wall_time_s", completed ? seconds : NAN);
+    ctx.book->record("performance", id + "steps", steps);
+    ctx.book->record("performance", id + "us_per_particle_step", completed ? 1e6 * seconds / (n * steps) : NAN);
+    ctx.book->record("performance", id + "ppe_iterations", s.rows() ? iterations / static_cast<double>(s.rows()) : NAN);
+    ctx.book->record("performance", id + "Ed_continuity_max", s.rows() ? continuity_max : NAN);
+    ctx.book->record("performance", id + "Ed_continuity_end",
+                     s.rows() ? std::abs(s["Ed_interior_continuity"].back()) : NAN);
+    ctx.book->record("performance", id + "Ed_summation_max", s.rows() ? summation_max : NAN);
+    ctx.book->record("performance", id + "Ed_summation_end",
+                     s.rows() ? std::abs(s["Ed_interior_summation"].back()) : NAN);
+    if (!completed) remark << "The dam break with " << solver << " did not complete: " << r.outcome.message << ". ";
+    wall[k++] = seconds;
+  }
+  remark << "Dam break (Koshizuka & Oka, ko_dam_break.json" << (ctx.quick ? ", quick: dx = 0.05 m" : "")
+         << ") on one thread, wall time to 0.5 s including its outputs: " << fixed(wall[0], 2) << " s with amg, "
+         << fixed(wall[1], 2) << " s with jacobi; beside SPlisHSPlasH DFSPH " << kDfsphSeconds
+         << " s and DualSPHysics WCSPH " << kDualSphysicsSeconds
+         << " s on one core of this machine kind, and the suite's " << kBaselineSeconds
+         << " s when issue 11 was opened (amg: " << fixed(wall[0] / kDfsphSeconds, 1) << " x DFSPH's time, "
+         << fixed(wall[0] / kDualSphysicsSeconds, 2) << " x DualSPHysics's, " << fixed(wall[0] / kBaselineSeconds, 2)
+         << " x the baseline).";
+  ctx.book->remark("performance", remark.str());
+}
+
+// ------------------------------------------------------------ 2. the scaling sweep
+
+void scaling_sweep(Context& ctx, const fs::path& dir) {
+  std::ostringstream remark;
+  // Spacings for about 2.3e3, 5e3, 1.4e4, 3.7e4 particles (quick: 6e2 ... 2.3e3).
+  const std::vector<Real> spacings =
+      ctx.quick ? std::vector<Real>{0.007, 0.005, 0.0035} : std::vector<Real>{0.0035, 0.0022, 0.0013, 0.0008};
+  const int warmup = 2, timed = ctx.quick ? 5 : 10;
+  std::vector<std::vector<double>> rows;
+  const std::pair<const char*, PpePreconditioner> solvers[] = {{"jacobi", PpePreconditioner::Diagonal},
+                                                               {"amg", PpePreconditioner::Multigrid}};
+  int code = 0;
+  for (const auto& [name, preconditioner] : solvers) {
+    std::vector<std::pair<double, double>> n_and_wall;
+    double largest_n = 0, largest_us = NAN;
+    std::printf("  scaling sweep, tank at rest, %s:", name);
+    for (const Real dx : spacings) {
+      scaling::LaidScene l = scaling::tank_at_rest(dx, preconditioner);
+      Simulation sim(std::move(l.particles), std::move(l.map), l.params, l.flow_box);
+      double n = NAN;
+      scaling::StepCost c;
+      try {
+        c = scaling::measure_steps(sim, warmup, timed);
+        n = static_cast<double>(c.particles);
+      } catch (const RunFailure& e) {
+        remark << "The scaling sweep's tank at dx = " << dx << " m with " << name << " failed: " << e.what() << ". ";
+        continue;
+      }
+      const auto& t = c.phase_seconds;
+      rows.push_back({static_cast<double>(code), n, static_cast<double>(c.fluid), dx, t.search, t.density,
+                      t.ppe_assembly, t.ppe_solve, t.update, c.wall_seconds, c.ppe_iterations,
+                      c.us_per_particle_step()});
+      n_and_wall.emplace_back(n, c.wall_seconds);
+      if (n > largest_n) {
+        largest_n = n;
+        largest_us = c.us_per_particle_step();
+      }
+      std::printf(" N=%.0f %.4f s/step %.1f it;", n, c.wall_seconds, c.ppe_iterations);
+    }
+    std::printf("\n");
+    const scaling::PowerLaw f = scaling::fit_power_law(n_and_wall);
+    ctx.book->record("performance", std::string("scaling_exponent_") + name, f.exponent);
+    ctx.book->record("performance", std::string("scaling_us_per_particle_step_") + name, largest_us);
+    remark << "Tank at rest, " << name << ": t_step ~ N^" << fixed(f.exponent, 2) << " over N = " << f.n_min
+           << " ... " << f.n_max << " (" << f.points << " spacings). ";
+    ++code;
+  }
+  std::ostringstream machine;
+  machine << "tank at rest (solver 0 jacobi, 1 amg), " << timed << " timed steps after " << warmup << " warm-up; 1 thread; "
+          << ctx.machine << "; load " << fixed(load_average_1min(), 2);
+  write_csv(dir / "scaling.csv", machine.str(),
+            {"solver", "particles", "fluid", "dx", "t_search", "t_density", "t_ppe_assembly", "t_ppe_solve",
+             "t_update", "t_wall", "ppe_iterations", "us_per_particle_step"},
+            rows);
+  remark << "Each point: " << warmup << " warm-up steps, then " << timed << " timed; wall time around Simulation::step.";
+  ctx.book->remark("performance", remark.str());
+}
+
+// ------------------------------------------------------------ 3. the PPE tolerance
+
+void tolerance_study(Context& ctx, const fs::path& dir) {
+  std::ostringstream remark;
+  const double reference = 1e-10;
+  const std::vector<double> tolerances = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8};
+  const double t_compare = 0.14;
+  auto run_at = [&](double tol) -> const Run& {
+    return ctx.run("performance_gate_tol_" + tolerance_tag(tol), "gate.json",
+                   {"solver.tolerance=" + tolerance_tag(tol), "numerics.output_times=[0,0.14]"});
+  };
+  auto surface_at = [&](const Run& r) -> std::optional<SurfaceProfile> {
+    for (std::size_t k = 0; k < r.output_times.size(); ++k) {
+      if (std::abs(r.output_times[k] - t_compare) < 5e-4) return read_surface_csv(r.surface_csv(k).string());
+    }
+    return std::nullopt;
+  };
+  auto mean_iterations = [](const Run& r) {
+    const Table s = read_csv(r.dir / "steps.csv");
+    double sum = 0;
+    for (const double v : s["ppe_iterations"]) sum += v;
+    return s.rows() ? sum / static_cast<double>(s.rows()) : NAN;
+  };
+  const Run& ref = run_at(reference);
+  const auto ref_surface = surface_at(ref);
+  std::vector<std::vector<double>> rows;
+  std::vector<double> all = tolerances;
+  all.push_back(reference);
+  for (const double tol : all) {
+    const Run& r = tol == reference ? ref : run_at(tol);
+    const auto surface = surface_at(r);
+    const double rms = tol == reference ? NAN
+                       : (surface && ref_surface) ? profile_rms_difference(*surface, *ref_surface)
+                                                  : NAN;
+    const double iterations = mean_iterations(r);
+    const double wall = r.run_json["wall_time_s"].get<double>();
+    rows.push_back({tol, rms, iterations, wall, static_cast<double>(r.outcome.steps)});
+    if (tol != reference) ctx.book->record("performance", "tol_rms_" + tolerance_tag(tol), rms);
+    ctx.book->record("performance", "tol_iterations_" + tolerance_tag(tol), iterations);
+  }
+  write_csv(dir / "tolerance.csv",
+            "gate.json, PPE relative tolerance against the surface RMS difference [m] from the 1e-10 run at t = 0.14 s "
+            "(nan: the reference itself), mean PPE iterations per step, wall time [s]; 1 thread; " + ctx.machine +
+                "; load " + fixed(load_average_1min(), 2),
+            {"tolerance", "surface_rms_vs_1e-10", "ppe_iterations", "wall_time_s", "steps"}, rows);
+  remark << "PPE tolerance on the gate (wall time of the run, mean iterations per step, surface RMS difference "
+            "from the 1e-10 run at 0.14 s):";
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& row = rows[k];
+    remark << (k ? "; " : " ") << tolerance_tag(row[0]) << ": " << fixed(row[3], 2) << " s, " << fixed(row[2], 1)
+           << " it" << (std::isnan(row[1]) ? " (the reference)" : ", " + general(row[1]) + " m");
+  }
+  remark << ".";
+  ctx.book->remark("performance", remark.str());
+}
+
+void performance(Context& ctx) {
+  const fs::path dir = ctx.target_dir("performance");
+  const OneThread one_thread;
+  const double load_start = load_average_1min();
+  dam_break(ctx);
+  scaling_sweep(ctx, dir);
+  tolerance_study(ctx, dir);
+  const double load_end = load_average_1min();
+  std::ostringstream remark;
+  remark << "All on 1 OpenMP thread (set by the target); " << ctx.machine << "; 1-minute load average "
+         << fixed(load_start, 2) << " at the start of the target and " << fixed(load_end, 2)
+         << " at its end (a load above 1 on 2 cores means another process shared the cores: the times are then "
+            "upper bounds).";
+  ctx.book->remark("performance", remark.str());
+}
+
+}  // namespace
+
+std::vector<Target> performance_targets() { return {{"performance", performance}}; }
+
+}  // namespace isph::reproduce
