@@ -142,14 +142,19 @@ int run_one(const std::string& scene, const std::string& solver, Real dx, int wa
     if (scene == "tank") {
       LaidScene l = tank_at_rest(dx, ppe_preconditioner_from_name(solver));
       Simulation sim(std::move(l.particles), std::move(l.map), l.params, l.flow_box);
+      p.cost.particles = sim.particles().size();  // kept if a step fails
+      p.cost.fluid = count_fluid(sim.particles());
       p.cost = measure_steps(sim, warmup, steps);
     } else {
       PreparedScene g = gate_at(gate_scene, dx, solver);
       Simulation sim(std::move(g.particles), std::move(g.map), g.setup.params, flow_box_m(g.setup.geometry));
+      p.cost.particles = sim.particles().size();  // kept if a step fails
+      p.cost.fluid = count_fluid(sim.particles());
       p.cost = measure_steps(sim, warmup, steps);
     }
-  } catch (const RunFailure& e) {
+  } catch (const RunFailure& e) {  // e.g. a PPE that does not converge within its iteration limit
     p.status = "failed";
+    p.cost.wall_seconds = NAN;
     std::fprintf(stderr, "scaling_benchmark --one %s %s dx=%g: %s\n", scene.c_str(), solver.c_str(), dx, e.what());
   }
   p.max_rss_mb = peak_rss_mb();
