@@ -82,9 +82,10 @@ struct PpeParameters {
   PpePreconditioner preconditioner = PpePreconditioner::Multigrid;
   /// Relative residual |b - A P| / |b| at which the solve stops. 1e-6, the
   /// default of published ISPH codes [Chow2018]: on the gate (Table 2) it
-  /// moves the surface by 1e-7 m against 1e-9 and saves a fifth of the
-  /// iterations; 1e-3 moves it by 0.9 mm (REPORT.md, Performance). Tests of
-  /// an identity "to solver tolerance" set 1e-9 themselves.
+  /// moves the surface at 0.14 s by 3e-8 m against 1e-10 (multigrid) and by
+  /// 1e-7 m against 1e-9 (Jacobi); 1e-3 moves it by 0.14 mm (multigrid) and
+  /// 0.9 mm (Jacobi) (REPORT.md, Performance; errata E-20). Tests of an
+  /// identity "to solver tolerance" set 1e-9 themselves.
   Real tolerance = 1e-6;
   int max_iterations = 2000;
   /// amg: the multigrid set-up of one step is reused for at most this many

@@ -57,10 +57,12 @@ class JacobiPreconditioner {
 };
 
 /// Below this many unknowns the solve runs on one thread: a BiCGSTAB
-/// iteration with its multigrid cycles has some 50 barriers, and at the
-/// gate's 2e3 unknowns the work between two barriers (about 10 us) is too
-/// little to pay for a barrier, let alone for one whose other thread has been
-/// descheduled by a busy core (REPORT.md, Performance).
+/// iteration with its multigrid cycles has some 50 barriers, and at a few
+/// thousand unknowns the work between two barriers is a few microseconds.
+/// Measured at 2 threads (2 cores): with the team from 1024 unknowns the dam
+/// break (5e3 unknowns) ran in 2.84 s instead of 3.24 s on an idle machine,
+/// but in 17.8 s instead of 6.1 s with the other core busy; from 16384 on, the
+/// tank of 1e5 particles runs 2.0 times faster at 2 threads than at 1.
 inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
 
 /// Solve K x = b to |b - K x| <= tol |b| from the guess in x, with the

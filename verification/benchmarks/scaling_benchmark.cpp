@@ -53,6 +53,7 @@ The default (--max-n 3e5) takes a few minutes on one core; --max-n 1e6 on demand
 #include <string>
 #include <vector>
 
+#include "cli/openmp_wait.hpp"
 #include "scene/run_scene.hpp"
 #include "step_scaling.hpp"
 
@@ -238,6 +239,7 @@ void print_point(const Point& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   double max_n = 3e5;
   std::vector<std::string> solvers{"jacobi", "amg"}, scenes{"tank", "gate"};

@@ -9,7 +9,7 @@
 // Reported: time per particle-step [us], beside the paper's Table 1
 // (568.83 s / (2276 particles x 170 steps) = 1470 us). Run with
 // OMP_NUM_THREADS=1 and =2 to compare thread counts:
-//   OMP_NUM_THREADS=1 build/verification/step_benchmark [steps] [jacobi|ilut]
+//   OMP_NUM_THREADS=1 build/verification/step_benchmark [steps] [amg|jacobi|ilut]
 #include <omp.h>
 
 #include <cmath>
@@ -27,9 +27,9 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const int steps = argc > 1 ? std::atoi(argv[1]) : 50;
   const PpePreconditioner preconditioner =
-      ppe_preconditioner_from_name(argc > 2 ? argv[2] : "jacobi");
-  std::printf("threads %d, %d steps from rest, dt = 1 ms dx/3.5 mm, PPE tolerance 1e-9 (BiCGSTAB + %s)\n",
-              omp_get_max_threads(), steps, argc > 2 ? argv[2] : "jacobi");
+      ppe_preconditioner_from_name(argc > 2 ? argv[2] : "amg");
+  std::printf("threads %d, %d steps from rest, dt = 1 ms dx/3.5 mm, PPE tolerance %g (BiCGSTAB + %s)\n",
+              omp_get_max_threads(), steps, PpeParameters{}.tolerance, argc > 2 ? argv[2] : "amg");
   std::printf("%-17s %8s %8s | %8s %8s %8s %8s %8s | %8s %6s\n", "projection", "dx[mm]", "N",
               "search", "density", "assembly", "solve", "other", "total", "iters");
   for (const Real dx : {0.0035, 0.15 / 95.0, 0.15 / 310.0}) {
