@@ -107,26 +107,6 @@ void CellLinkedList::build(std::span<const Real> x, std::span<const Real> y) {
   }
 }
 
-template <class Visit>
-void CellLinkedList::visit_neighbours(std::size_t i, std::span<const Real> x,
-                                      std::span<const Real> y, Visit&& visit) const {
-  const Real support2 = support_ * support_;
-  const std::size_t c = cell_of_[i];
-  const std::size_t cx = c % nx_;
-  const std::size_t cy = c / nx_;
-  const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx_ - 1);
-  const std::size_t y0 = cy > 0 ? cy - 1 : 0, y1 = std::min(cy + 1, ny_ - 1);
-  const Real xi = x[i], yi = y[i];
-  for (std::size_t by = y0; by <= y1; ++by) {
-    // The three cells of one stencil row are consecutive in the sorted array.
-    const std::size_t first = cell_start_[x0 + nx_ * by];
-    const std::size_t last = cell_start_[x1 + nx_ * by + 1];
-    for (std::size_t k = first; k < last; ++k) {
-      if (within_support(xi, yi, sorted_x_[k], sorted_y_[k], support2) && sorted_[k] != i) visit(sorted_[k]);
-    }
-  }
-}
-
 void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Real> y,
                                      NeighbourList& out, std::size_t listed) const {
   const std::size_t n = x.size();

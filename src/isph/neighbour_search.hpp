@@ -83,10 +83,6 @@ class CellLinkedList {
   }
 
  private:
-  template <class Visit>
-  void visit_neighbours(std::size_t i, std::span<const Real> x, std::span<const Real> y,
-                        Visit&& visit) const;
-
   Real support_;
   Real cell_;
   Real inv_cell_ = 0;

@@ -29,8 +29,9 @@ using Vector = Eigen::VectorXd;
 
 inline constexpr Eigen::Index kDotBlock = 1024;
 
-/// y = A x (rows shared among the team). x and y must differ.
-inline void multiply(const Matrix& A, const Vector& x, Vector& y) {
+/// For every row i (rows shared among the team): write(i, (A x)_i).
+template <class Write>
+inline void for_each_row_product(const Matrix& A, const Vector& x, Write&& write) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const Real* value = A.valuePtr();
@@ -39,36 +40,23 @@ inline void multiply(const Matrix& A, const Vector& x, Vector& y) {
   for (int i = 0; i < n; ++i) {
     Real s = 0;
     for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
-    y[i] = s;
+    write(i, s);
   }
+}
+
+/// y = A x. x and y must differ.
+inline void multiply(const Matrix& A, const Vector& x, Vector& y) {
+  for_each_row_product(A, x, [&y](int i, Real s) { y[i] = s; });
 }
 
 /// r = b - A x.
 inline void residual(const Matrix& A, const Vector& x, const Vector& b, Vector& r) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const Real* value = A.valuePtr();
-  const auto n = static_cast<int>(A.rows());
-#pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    Real s = b[i];
-    for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
-    r[i] = s;
-  }
+  for_each_row_product(A, x, [&](int i, Real s) { r[i] = b[i] - s; });
 }
 
 /// y += A x.
 inline void multiply_add(const Matrix& A, const Vector& x, Vector& y) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const Real* value = A.valuePtr();
-  const auto n = static_cast<int>(A.rows());
-#pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    Real s = 0;
-    for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
-    y[i] += s;
-  }
+  for_each_row_product(A, x, [&y](int i, Real s) { y[i] += s; });
 }
 
 /// f(first, length) over the blocks of [0, n), shared among the team: the

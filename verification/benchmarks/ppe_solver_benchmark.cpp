@@ -37,6 +37,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
@@ -150,53 +151,41 @@ Timing eigen_jacobi(const Matrix& A, const Eigen::VectorXd& b, double tol, int r
   return best;
 }
 
-// The suite's own smoothed-aggregation multigrid (ppe_multigrid.hpp) as the
-// preconditioner of Eigen's BiCGSTAB.
-Timing own_amg(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat) {
+// The suite's BiCGSTAB (ppe_krylov.hpp) with one of its preconditioners:
+// isph::JacobiPreconditioner or isph::SmoothedAggregationAmg (ppe_multigrid.hpp).
+template <class Preconditioner>
+Timing own_solve(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat, int max_iterations) {
   Timing best;
   for (int k = 0; k < repeat; ++k) {
-    isph::SmoothedAggregationAmg amg;
+    Preconditioner pre;
     double t0 = now();
-    amg.setup(A);
+    pre.setup(A);
     const double setup = now() - t0;
     t0 = now();
     Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
-    const isph::KrylovReport r = isph::bicgstab(A, b, x, amg, tol, 2000);
+    const isph::KrylovReport r = isph::bicgstab(A, b, x, pre, tol, max_iterations);
     const double solve = now() - t0;
     best.setup = std::min(best.setup, setup);
     best.solve = std::min(best.solve, solve);
     best.iterations = r.iterations;
     best.residual = (b - A * x).norm() / b.norm();
     best.converged = r.converged;
-    if (k == 0) {
-      const auto& st = amg.setup_times();
-      std::printf("  (sa-amg: %d levels, operator complexity %.2f; set-up: aggregation %.4f, prolongation %.4f, "
-                  "Galerkin %.4f, coarse LU %.4f s)\n", amg.levels(), amg.operator_complexity(), st.aggregation,
-                  st.prolongation, st.galerkin, st.coarse);
+    if constexpr (std::is_same_v<Preconditioner, isph::SmoothedAggregationAmg>) {
+      if (k == 0) {
+        const auto& st = pre.setup_times();
+        std::printf("  (sa-amg: %d levels, operator complexity %.2f; set-up: aggregation %.4f, prolongation %.4f, "
+                    "Galerkin %.4f, coarse LU %.4f s)\n", pre.levels(), pre.operator_complexity(), st.aggregation,
+                    st.prolongation, st.galerkin, st.coarse);
+      }
     }
   }
   return best;
 }
-
-// The suite's BiCGSTAB (ppe_krylov.hpp) with the Jacobi preconditioner.
+Timing own_amg(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat) {
+  return own_solve<isph::SmoothedAggregationAmg>(A, b, tol, repeat, 2000);
+}
 Timing own_jacobi(const Matrix& A, const Eigen::VectorXd& b, double tol, int repeat) {
-  Timing best;
-  for (int k = 0; k < repeat; ++k) {
-    isph::JacobiPreconditioner jacobi;
-    double t0 = now();
-    jacobi.setup(A);
-    const double setup = now() - t0;
-    t0 = now();
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
-    const isph::KrylovReport r = isph::bicgstab(A, b, x, jacobi, tol, 20000);
-    const double solve = now() - t0;
-    best.setup = std::min(best.setup, setup);
-    best.solve = std::min(best.solve, solve);
-    best.iterations = r.iterations;
-    best.residual = (b - A * x).norm() / b.norm();
-    best.converged = r.converged;
-  }
-  return best;
+  return own_solve<isph::JacobiPreconditioner>(A, b, tol, repeat, 20000);
 }
 
 void print(const char* name, int n, const Timing& t) {
