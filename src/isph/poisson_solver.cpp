@@ -144,8 +144,36 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
 }
 
 void PressurePoissonSolver::check_anchors(const ParticleSet& s) const {
-  // Union-find over the rows: every connected group needs a Dirichlet anchor.
+  // Every connected group of rows needs a Dirichlet anchor. The quick test:
+  // a search from the anchored rows along the matrix's entries; when it
+  // reaches every row (the normal case), each group has an anchor. Otherwise
+  // the union-find below, which also reads the entries in both directions,
+  // decides, and names a particle of the group without one.
   const auto rows = static_cast<int>(particle_of_.size());
+  {
+    const int* outer = A_.outerIndexPtr();
+    const int* inner = A_.innerIndexPtr();
+    std::vector<int>& queue = check_queue_;
+    std::vector<char>& reached = check_reached_;
+    queue.clear();
+    reached.assign(static_cast<std::size_t>(rows), 0);
+    for (int r = 0; r < rows; ++r) {
+      if (anchored_[static_cast<std::size_t>(r)]) {
+        reached[static_cast<std::size_t>(r)] = 1;
+        queue.push_back(r);
+      }
+    }
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int r = queue[head];
+      for (int k = outer[r]; k < outer[r + 1]; ++k) {
+        if (!reached[static_cast<std::size_t>(inner[k])]) {
+          reached[static_cast<std::size_t>(inner[k])] = 1;
+          queue.push_back(inner[k]);
+        }
+      }
+    }
+    if (queue.size() == static_cast<std::size_t>(rows)) return;
+  }
   std::vector<int> parent(static_cast<std::size_t>(rows));
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int a) {

@@ -141,6 +141,8 @@ class PressurePoissonSolver {
   std::vector<char> anchored_;      // row touches a Dirichlet value
   // Scratch reused between steps.
   std::vector<int> slot_offset_, row_count_;
+  mutable std::vector<int> check_queue_;  // check_anchors' search
+  mutable std::vector<char> check_reached_;
   Eigen::VectorXd b_, x_;
   JacobiPreconditioner jacobi_;
   SmoothedAggregationAmg amg_;
