@@ -49,9 +49,20 @@ inline void multiply(const Matrix& A, const Vector& x, Vector& y) {
   for_each_row_product(A, x, [&y](int i, Real s) { y[i] = s; });
 }
 
-/// r = b - A x.
+/// r = b - A x, subtracting entry by entry from b_i (not b_i - (A x)_i: the
+/// two round differently, and the reproduction's Fig. 5 run, whose reach
+/// turns on round-off (errata E-20), was measured with this one).
 inline void residual(const Matrix& A, const Vector& x, const Vector& b, Vector& r) {
-  for_each_row_product(A, x, [&](int i, Real s) { r[i] = b[i] - s; });
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const Real* value = A.valuePtr();
+  const auto n = static_cast<int>(A.rows());
+#pragma omp for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    Real s = b[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
+    r[i] = s;
+  }
 }
 
 /// y += A x.
