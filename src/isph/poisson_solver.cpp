@@ -235,21 +235,19 @@ KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params)
   const bool same_rows = amg_age_ >= 0 && amg_rows_ == A_.rows();
   const bool stale = !same_rows || amg_age_ >= params.amg_rebuild_steps ||
                      amg_last_iterations_ > std::max(amg_fresh_iterations_ * 3 / 2, amg_fresh_iterations_ + 2);
-  amg_built_ = false;
   if (!stale) {
     amg_.refresh_finest(A_);
     ++amg_age_;
-    const Eigen::VectorXd guess = x_;
-    KrylovReport k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations);
+    guess_ = x_;
+    KrylovReport k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations, krylov_);
     amg_last_iterations_ = k.iterations;
     if (k.converged) return k;
-    x_ = guess;
+    x_ = guess_;
   }
   amg_.setup(A_);
-  amg_built_ = true;
   amg_rows_ = A_.rows();
   amg_age_ = 1;
-  KrylovReport k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations);
+  KrylovReport k = bicgstab(A_, b_, x_, amg_, params.tolerance, params.max_iterations, krylov_);
   amg_fresh_iterations_ = amg_last_iterations_ = k.iterations;
   return k;
 }
@@ -277,10 +275,9 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
         KrylovReport k;
         if (params.preconditioner == PpePreconditioner::Diagonal) {
           jacobi_.setup(A_);
-          k = bicgstab(A_, b_, x_, jacobi_, params.tolerance, params.max_iterations);
+          k = bicgstab(A_, b_, x_, jacobi_, params.tolerance, params.max_iterations, krylov_);
         } else {
           k = solve_multigrid(params);
-          report.preconditioner_built = amg_built_;
         }
         report.iterations = k.iterations;
         report.residual = k.residual;

@@ -105,7 +105,6 @@ struct PpeReport {
   std::size_t unknowns = 0;
   int iterations = 0;
   Real residual = 0;  ///< true relative residual |b - A P| / |b| reached
-  bool preconditioner_built = false;  ///< amg: the hierarchy was set up anew for this solve
 };
 
 class PressurePoissonSolver {
@@ -150,7 +149,8 @@ class PressurePoissonSolver {
   Eigen::Index amg_rows_ = 0;
   int amg_age_ = -1;             // solves since the last set-up; -1: none yet
   int amg_fresh_iterations_ = 0, amg_last_iterations_ = 0;
-  bool amg_built_ = false;
+  BicgstabWorkspace krylov_;
+  Eigen::VectorXd guess_;  // the warm start, kept for a retry with a fresh set-up
   Eigen::BiCGSTAB<Matrix, Eigen::IncompleteLUT<Real, int>> bicgstab_ilut_;
 };
 

@@ -65,16 +65,24 @@ class JacobiPreconditioner {
 /// tank of 1e5 particles runs 2.0 times faster at 2 threads than at 1.
 inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
 
+/// The work vectors of bicgstab, kept by a caller that solves every step so
+/// that no solve allocates them anew.
+struct BicgstabWorkspace {
+  team::Vector r, r0, p, v, y, z, t;
+  team::DotScratch scratch;
+};
+
 /// Solve K x = b to |b - K x| <= tol |b| from the guess in x, with the
 /// preconditioner M (set up for K); at most max_iterations iterations.
 template <class Preconditioner>
 KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector& x,
-                      const Preconditioner& M, Real tol, int max_iterations) {
+                      const Preconditioner& M, Real tol, int max_iterations, BicgstabWorkspace& work) {
   const Eigen::Index n = K.rows();
   KrylovReport report;
-  team::Vector r(n), r0(n), p(n), v(n), y(n), z(n), t(n);
+  for (team::Vector* w : {&work.r, &work.r0, &work.p, &work.v, &work.y, &work.z, &work.t}) w->resize(n);
+  team::Vector &r = work.r, &r0 = work.r0, &p = work.p, &v = work.v, &y = work.y, &z = work.z, &t = work.t;
   team::Vector& s = r;  // s = r - alpha v overwrites r, which is not read again before r = s - omega t
-  team::DotScratch scratch;
+  team::DotScratch& scratch = work.scratch;
   scratch.reserve(n);
   p.setZero();
   v.setZero();
@@ -149,6 +157,14 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
   report.residual = b_norm2 > 0 ? std::sqrt(r_norm2 / b_norm2) : 0.0;
   report.converged = std::isfinite(report.residual) && report.residual <= tol;
   return report;
+}
+
+/// The same with work vectors of its own (tests, benchmarks).
+template <class Preconditioner>
+KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector& x,
+                      const Preconditioner& M, Real tol, int max_iterations) {
+  BicgstabWorkspace work;
+  return bicgstab(K, b, x, M, tol, max_iterations, work);
 }
 
 }  // namespace isph
