@@ -1,34 +1,34 @@
 # The one library of the suite: the paper, section by section (paper/README.md lists it in reading order).
 add_library(isph
-  isph/particles.cpp
-  isph/lattice.cpp
-  isph/neighbour_search.cpp
-  isph/sph_operators.cpp
-  isph/boundaries.cpp
-  isph/geometry.cpp
-  isph/flow_diagnostics.cpp
-  isph/free_surface.cpp
-  isph/free_surface_pressure.cpp
-  isph/density_error_source.cpp
-  isph/pressure_laplacian.cpp
-  isph/ppe_multigrid.cpp
-  isph/poisson_solver.cpp
-  isph/ppe_source.cpp
-  isph/error_index.cpp
-  isph/particle_shifting.cpp
-  isph/step_workspace.cpp
-  isph/projection_divergence_free.cpp
-  isph/projection_density_invariant.cpp
-  isph/scheme_weakly_compressible.cpp
-  isph/simulation.cpp
-  isph/failure_detectors.cpp
+  isph/sph/particles.cpp
+  isph/sph/lattice.cpp
+  isph/sph/neighbour_search.cpp
+  isph/sph/sph_operators.cpp
+  isph/boundaries/boundaries.cpp
+  isph/boundaries/geometry.cpp
+  isph/diagnostics/flow_diagnostics.cpp
+  isph/boundaries/free_surface.cpp
+  isph/boundaries/free_surface_pressure.cpp
+  isph/projections/density_error_source.cpp
+  isph/pressure/pressure_laplacian.cpp
+  isph/pressure/ppe_multigrid.cpp
+  isph/pressure/poisson_solver.cpp
+  isph/pressure/ppe_source.cpp
+  isph/diagnostics/error_index.cpp
+  isph/projections/particle_shifting.cpp
+  isph/projections/step_workspace.cpp
+  isph/projections/projection_divergence_free.cpp
+  isph/projections/projection_density_invariant.cpp
+  isph/projections/scheme_weakly_compressible.cpp
+  isph/simulation/simulation.cpp
+  isph/diagnostics/failure_detectors.cpp
 )
 target_include_directories(isph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE isph_flags)
 
-# Optional PPE backend: hypre's BoomerAMG (isph/ppe_solver_hypre.hpp), from
+# Optional PPE backend: hypre's BoomerAMG (isph/pressure/ppe_solver_hypre.hpp), from
 # Debian's libhypre-dev, which is built on OpenMPI. Off by default: the
-# suite's own smoothed-aggregation multigrid (isph/ppe_multigrid.hpp) needs
+# suite's own smoothed-aggregation multigrid (isph/pressure/ppe_multigrid.hpp) needs
 # the same iterations and time on the suite's PPE at 2e3-1e5 unknowns
 # (verification/benchmarks/ppe_solver_benchmark.cpp), uses OpenMP where
 # hypre's Debian build is serial, and needs no MPI. Switch it on
@@ -46,7 +46,7 @@ if(ISPH_WITH_HYPRE)
     message(FATAL_ERROR "ISPH_WITH_HYPRE=ON but hypre or MPI was not found (apt-get install libhypre-dev)")
   endif()
   message(STATUS "hypre backend: on (${HYPRE_LIBRARY})")
-  target_sources(isph PRIVATE isph/ppe_solver_hypre.cpp)
+  target_sources(isph PRIVATE isph/pressure/ppe_solver_hypre.cpp)
   target_include_directories(isph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
   target_link_libraries(isph PUBLIC ${HYPRE_LIBRARY} MPI::MPI_CXX)
   target_compile_definitions(isph PUBLIC ISPH_HAVE_HYPRE=1)

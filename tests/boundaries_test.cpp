@@ -1,14 +1,14 @@
-// Tests of src/isph/boundaries.hpp and geometry.hpp: the wall and dummy
+// Tests of src/isph/boundaries/boundaries.hpp and geometry.hpp: the wall and dummy
 // particles of §3.5 and the repulsive wall force.
-#include "isph/boundaries.hpp"
+#include "isph/boundaries/boundaries.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "isph/geometry.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace isph {
 namespace {

@@ -1,13 +1,13 @@
-// Tests of src/isph/density_error_source.hpp: Eq. (19) as a source term, and
+// Tests of src/isph/projections/density_error_source.hpp: Eq. (19) as a source term, and
 // projection 1's relaxed density correction (errata E-13).
-#include "isph/density_error_source.hpp"
+#include "isph/projections/density_error_source.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "isph/projection_divergence_free.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
 #include "test_states.hpp"
 
 namespace isph {

@@ -1,5 +1,5 @@
-// Tests of src/isph/error_index.hpp: the density error index, Eq. (24).
-#include "isph/error_index.hpp"
+// Tests of src/isph/diagnostics/error_index.hpp: the density error index, Eq. (24).
+#include "isph/diagnostics/error_index.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 
 #include <omp.h>
 
-#include "isph/lattice.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/sph/lattice.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace isph {
 namespace {

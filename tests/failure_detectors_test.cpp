@@ -1,6 +1,6 @@
-// The measured failure detectors (src/isph/failure_detectors.hpp): each on a
+// The measured failure detectors (src/isph/diagnostics/failure_detectors.hpp): each on a
 // state built to trip it, and none on a block of water at rest.
-#include "isph/failure_detectors.hpp"
+#include "isph/diagnostics/failure_detectors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-#include "isph/neighbour_search.hpp"
+#include "isph/sph/neighbour_search.hpp"
 
 namespace isph {
 namespace {

@@ -1,13 +1,13 @@
-// Tests of src/isph/flow_diagnostics.hpp: the surface profile and the RMS
+// Tests of src/isph/diagnostics/flow_diagnostics.hpp: the surface profile and the RMS
 // measure of Table 2 and Fig. 10, on synthetic profiles.
-#include "isph/flow_diagnostics.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "isph/lattice.hpp"
+#include "isph/sph/lattice.hpp"
 
 namespace isph {
 namespace {

@@ -1,13 +1,13 @@
-// Tests of src/isph/free_surface_pressure.hpp: the air_ghost condition (E-13).
-#include "isph/free_surface_pressure.hpp"
+// Tests of src/isph/boundaries/free_surface_pressure.hpp: the air_ghost condition (E-13).
+#include "isph/boundaries/free_surface_pressure.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "isph/geometry.hpp"
-#include "isph/poisson_solver.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/pressure/poisson_solver.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace isph {
 namespace {

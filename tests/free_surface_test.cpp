@@ -1,10 +1,10 @@
-// Tests of src/isph/free_surface.hpp: the free-surface criteria of §3.5.
-#include "isph/free_surface.hpp"
+// Tests of src/isph/boundaries/free_surface.hpp: the free-surface criteria of §3.5.
+#include "isph/boundaries/free_surface.hpp"
 
 #include <gtest/gtest.h>
 
-#include "isph/geometry.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace isph {
 namespace {

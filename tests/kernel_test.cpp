@@ -1,6 +1,6 @@
-// Tests of src/isph/kernel.hpp: the cubic B-spline of Eq. (8) and its
+// Tests of src/isph/sph/kernel.hpp: the cubic B-spline of Eq. (8) and its
 // gradient, Eq. (7).
-#include "isph/kernel.hpp"
+#include "isph/sph/kernel.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-// Tests of src/isph/neighbour_search.hpp: the cell search of §3.4 must return
+// Tests of src/isph/sph/neighbour_search.hpp: the cell search of §3.4 must return
 // exactly the neighbour set of the all-pairs reference, on every kind of cloud.
-#include "isph/neighbour_search.hpp"
-#include "isph/particles.hpp"
+#include "isph/sph/neighbour_search.hpp"
+#include "isph/sph/particles.hpp"
 
 #include <gtest/gtest.h>
 

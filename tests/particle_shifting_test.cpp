@@ -1,18 +1,18 @@
-// Tests of src/isph/particle_shifting.hpp (an extension, not the paper's):
+// Tests of src/isph/projections/particle_shifting.hpp (an extension, not the paper's):
 // the shifts of [Lind2012] and [Xu2009] on manufactured lattices, the wall
 // and the cap, the velocity correction, and that `none` leaves the step of
 // the paper as it was.
-#include "isph/particle_shifting.hpp"
+#include "isph/projections/particle_shifting.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "isph/geometry.hpp"
-#include "isph/projection_density_invariant.hpp"
-#include "isph/projection_divergence_free.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/projections/projection_density_invariant.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
+#include "isph/simulation/simulation.hpp"
 #include "test_states.hpp"
 
 namespace isph {

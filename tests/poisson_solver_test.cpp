@@ -1,5 +1,5 @@
-// Tests of src/isph/poisson_solver.hpp: assembly and solution of the PPE.
-#include "isph/poisson_solver.hpp"
+// Tests of src/isph/pressure/poisson_solver.hpp: assembly and solution of the PPE.
+#include "isph/pressure/poisson_solver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "isph/projection_divergence_free.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
 #include "test_states.hpp"
 
 namespace isph {

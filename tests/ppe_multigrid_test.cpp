@@ -1,15 +1,15 @@
-// Tests of src/isph/ppe_multigrid.hpp and src/isph/ppe_krylov.hpp: the
+// Tests of src/isph/pressure/ppe_multigrid.hpp and src/isph/pressure/ppe_krylov.hpp: the
 // multigrid-preconditioned BiCGSTAB of the PPE against the Jacobi one, on the
 // suite's own matrices (the still tank of §6.1's size and finer).
-#include "isph/ppe_multigrid.hpp"
+#include "isph/pressure/ppe_multigrid.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include "isph/geometry.hpp"
-#include "isph/ppe_krylov.hpp"
-#include "isph/projection_divergence_free.hpp"
-#include "isph/step_workspace.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/pressure/ppe_krylov.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
+#include "isph/projections/step_workspace.hpp"
 
 namespace isph {
 namespace {

@@ -1,7 +1,7 @@
-// Tests of src/isph/ppe_solver_hypre.hpp: the BoomerAMG-preconditioned
+// Tests of src/isph/pressure/ppe_solver_hypre.hpp: the BoomerAMG-preconditioned
 // Krylov solvers on model matrices of the PPE's kind (M-matrices: positive
 // diagonal, non-positive off-diagonals). Built only with ISPH_WITH_HYPRE.
-#include "isph/ppe_solver_hypre.hpp"
+#include "isph/pressure/ppe_solver_hypre.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// Tests of src/isph/pressure_laplacian.hpp: the two Laplacian forms of §5.
-#include "isph/pressure_laplacian.hpp"
+// Tests of src/isph/pressure/pressure_laplacian.hpp: the two Laplacian forms of §5.
+#include "isph/pressure/pressure_laplacian.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "isph/lattice.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/sph/lattice.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace isph {
 namespace {

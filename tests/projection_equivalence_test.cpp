@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "isph/projection_density_invariant.hpp"
-#include "isph/projection_divergence_free.hpp"
+#include "isph/projections/projection_density_invariant.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
 #include "test_states.hpp"
 
 namespace isph {

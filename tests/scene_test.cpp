@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "isph/boundaries.hpp"
+#include "isph/boundaries/boundaries.hpp"
 #include "scene/run_scene.hpp"
 
 namespace isph {

@@ -1,15 +1,15 @@
-// Tests of src/isph/weakly_compressible_model.hpp and
-// src/isph/scheme_weakly_compressible.hpp: the equation of state, the
+// Tests of src/isph/projections/weakly_compressible_model.hpp and
+// src/isph/projections/scheme_weakly_compressible.hpp: the equation of state, the
 // time-step limits, and a tank at rest whose pressure grows with depth.
-#include "isph/scheme_weakly_compressible.hpp"
+#include "isph/projections/scheme_weakly_compressible.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "isph/geometry.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/simulation/simulation.hpp"
 
 namespace isph {
 namespace {

@@ -1,6 +1,6 @@
-// Tests of src/isph/simulation.hpp and time_step.hpp: the time loop, its
+// Tests of src/isph/simulation/simulation.hpp and time_step.hpp: the time loop, its
 // reports and its refusal to go on from a broken state.
-#include "isph/simulation.hpp"
+#include "isph/simulation/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <limits>
 #include <string>
 
-#include "isph/geometry.hpp"
-#include "isph/time_step.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/projections/time_step.hpp"
 
 namespace isph {
 namespace {

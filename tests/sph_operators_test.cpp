@@ -1,8 +1,8 @@
-// Tests of src/isph/sph_operators.hpp on square lattices: each operator is
+// Tests of src/isph/sph/sph_operators.hpp on square lattices: each operator is
 // compared with an independent evaluation of the same lattice sum, and the
 // lattice sum with the continuous operator. Convergence under refinement is
 // the subject of verification/operator_convergence.cpp.
-#include "isph/sph_operators.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "isph/lattice.hpp"
+#include "isph/sph/lattice.hpp"
 
 namespace isph {
 namespace {

@@ -1,14 +1,14 @@
-// Tests of src/isph/step_workspace.hpp: the phases of one step that both
+// Tests of src/isph/projections/step_workspace.hpp: the phases of one step that both
 // projections share, each against its equation, on the tank of
 // test_states.hpp.
-#include "isph/step_workspace.hpp"
+#include "isph/projections/step_workspace.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "isph/projection_divergence_free.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
 #include "test_states.hpp"
 
 namespace isph {

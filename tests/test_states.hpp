@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "isph/geometry.hpp"
-#include "isph/isph_parameters.hpp"
-#include "isph/step_workspace.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/projections/isph_parameters.hpp"
+#include "isph/projections/step_workspace.hpp"
 
 namespace isph::testing {
 

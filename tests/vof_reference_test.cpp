@@ -12,7 +12,7 @@
 #include <regex>
 #include <string>
 
-#include "isph/flow_diagnostics.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
 
 namespace isph {
 namespace {

@@ -22,10 +22,10 @@ to t = 1 s, in two configurations:
   (Eq. 20), the paper's dt = 1 ms at both spacings;
 - `ghost`: P = 0 half a spacing above the surface particles by extrapolated
   air ghosts (`air_ghost_extrapolated`, gradient factor 1,
-  src/isph/free_surface_pressure.hpp); a density feedback in both
+  src/isph/boundaries/free_surface_pressure.hpp); a density feedback in both
   projections: projection 2 with Shao & Lo's summation-density source
   (Eq. 19), projection 1 with 2/3 of it added to Eq. (25)
-  (`method.density_correction = relaxed`, src/isph/density_error_source.hpp),
+  (`method.density_correction = relaxed`, src/isph/projections/density_error_source.hpp),
   the surface particles' density counting the ghosts on the empty lattice
   sites; and dt = 1 ms dx / 3.5 mm (Eq. 19 at 1.75 mm and 1 ms lets the bed
   rows blow up within 0.05 s with either surface condition).
@@ -103,8 +103,8 @@ configuration); those lines report, they do not decide.
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/geometry.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/simulation/simulation.hpp"
 
 using namespace isph;
 

@@ -55,11 +55,11 @@ So we refine in two ways:
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/kernel.hpp"
-#include "isph/lattice.hpp"
-#include "isph/neighbour_search.hpp"
-#include "isph/pressure_laplacian.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/sph/kernel.hpp"
+#include "isph/sph/lattice.hpp"
+#include "isph/sph/neighbour_search.hpp"
+#include "isph/pressure/pressure_laplacian.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 using namespace isph;
 

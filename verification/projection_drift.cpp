@@ -15,7 +15,7 @@ at r* = r_t + V* dt (Eq. 18). The two r* differ by (V* - V_t) dt =
 splittings of the same equations and their trajectories should separate by
 O(dt) over a fixed time.
 
-We run the gate of §6.1 (geometry: src/isph/geometry.hpp, errata E-14) with
+We run the gate of §6.1 (geometry: src/isph/boundaries/geometry.hpp, errata E-14) with
 both projections from the same initial state to t = 0.14 s (the last time of
 Fig. 4), at dt = 1 ms (the paper's) and 0.5 ms, and measure the separation
 |r1 - r2| of each fluid particle (RMS and max over particles, in dx).
@@ -45,8 +45,8 @@ mark of a chaotic free-surface flow rather than of a scheme error. Up to
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/geometry.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/simulation/simulation.hpp"
 
 using namespace isph;
 

@@ -17,9 +17,9 @@ what `isph run` would run), each stepped with the run's own detectors on:
 a non-finite state, a fluid particle inside a wall or outside the domain,
 a PPE that does not converge, and fluid lost or made (the count inside plus
 the count through the outflow, and the mass, against the start; see
-src/isph/simulation.hpp). Each of these stops the run with a RunFailure
+src/isph/simulation/simulation.hpp). Each of these stops the run with a RunFailure
 naming the step. Beside them this chapter measures, at every checkpoint,
-what the run's measured detectors (src/isph/failure_detectors.hpp) record
+what the run's measured detectors (src/isph/diagnostics/failure_detectors.hpp) record
 but, by default, do not stop for; here with the stricter bounds below:
 
 - *clustering*: the closest pair of fluid particles, in dx (a value below
@@ -110,9 +110,9 @@ of a density-drift detector). The tank is *held until* the last checkpoint
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/free_surface_pressure.hpp"
-#include "isph/neighbour_search.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/free_surface_pressure.hpp"
+#include "isph/sph/neighbour_search.hpp"
+#include "isph/simulation/simulation.hpp"
 #include "scene/run_scene.hpp"
 
 using namespace isph;

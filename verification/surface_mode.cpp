@@ -45,12 +45,12 @@ and factor 1: -825, -44, -1613, -4214 s^-2, largest eigenvalue -804: stable.
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/boundaries.hpp"
-#include "isph/free_surface_pressure.hpp"
-#include "isph/geometry.hpp"
-#include "isph/isph_parameters.hpp"
-#include "isph/ppe_source.hpp"
-#include "isph/step_workspace.hpp"
+#include "isph/boundaries/boundaries.hpp"
+#include "isph/boundaries/free_surface_pressure.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/projections/isph_parameters.hpp"
+#include "isph/pressure/ppe_source.hpp"
+#include "isph/projections/step_workspace.hpp"
 
 using namespace isph;
 

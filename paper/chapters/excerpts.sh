@@ -2,7 +2,7 @@
 # Keep the code excerpts of the chapters equal to the source they quote.
 #   usage: paper/chapters/excerpts.sh --check|--update [CHAPTER.md ...]
 # (default: every paper/chapters/*.md). In a chapter,
-#   <!-- excerpt src/isph/ppe_source.cpp velocity_divergence -->
+#   <!-- excerpt src/isph/pressure/ppe_source.cpp velocity_divergence -->
 #   ```cpp
 #   ...
 #   ```

@@ -21,10 +21,10 @@
 #include <cstring>
 #include <string>
 
-#include "isph/geometry.hpp"
-#include "isph/isph_parameters.hpp"
-#include "isph/projection_divergence_free.hpp"
-#include "isph/step_workspace.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/projections/isph_parameters.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
+#include "isph/projections/step_workspace.hpp"
 
 using namespace isph;
 

@@ -24,8 +24,8 @@ after, from the files; neither decides anything.
 #include <string>
 #include <vector>
 
-#include "isph/flow_diagnostics.hpp"
-#include "isph/particles.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
+#include "isph/sph/particles.hpp"
 #include "scene/run_scene.hpp"
 
 namespace isph::reproduce {

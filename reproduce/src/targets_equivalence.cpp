@@ -22,8 +22,8 @@ different, and this target measures both parts on the gate scene:
 #include <cmath>
 #include <cstdio>
 
-#include "isph/geometry.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/simulation/simulation.hpp"
 #include "reproduce.hpp"
 
 namespace isph::reproduce {

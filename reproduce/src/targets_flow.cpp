@@ -15,7 +15,7 @@ in time; Fig. 4, Fig. 7 and Table 2 take the paper's times from it.
 #include <numeric>
 #include <sstream>
 
-#include "isph/flow_diagnostics.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
 #include "reproduce.hpp"
 
 namespace isph::reproduce {

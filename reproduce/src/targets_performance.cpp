@@ -56,7 +56,7 @@ of every target (manifest "quick").
 #include <optional>
 #include <sstream>
 
-#include "isph/flow_diagnostics.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
 #include "reproduce.hpp"
 #include "step_scaling.hpp"
 

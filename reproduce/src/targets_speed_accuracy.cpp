@@ -37,7 +37,7 @@ Quick mode (--quick): dx = 3.5 and 2.5 mm, to 0.04 s.
 #include <sstream>
 
 #include "io/output.hpp"
-#include "isph/flow_diagnostics.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
 #include "reproduce.hpp"
 #include "scene/plan.hpp"
 #include "scene/sweep.hpp"

@@ -9,7 +9,7 @@ and of a fact it does not state (that a tank at rest overturns, E-13).
 
 Each cell of a map is one run of a sweep (src/scene/sweep.hpp; the sweep
 files are in reproduce/sweeps/) with every measured failure detector of
-src/isph/failure_detectors.hpp set to stop the run
+src/isph/diagnostics/failure_detectors.hpp set to stop the run
 (`detectors.action = stop`): the value of a cell is the time to the first
 failure in units of sqrt(H / g) = 0.1237 s (H = 0.15 m), capped by the
 run's end, and its name is the detector that stopped it.
@@ -62,9 +62,9 @@ Every point runs on one OpenMP thread, two points at a time on two cores
 #include <thread>
 
 #include "io/output.hpp"
-#include "isph/failure_detectors.hpp"
-#include "isph/flow_diagnostics.hpp"
-#include "isph/kernel.hpp"
+#include "isph/diagnostics/failure_detectors.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
+#include "isph/sph/kernel.hpp"
 #include "reproduce.hpp"
 #include "scene/sweep.hpp"
 

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/geometry.hpp"
-#include "isph/governing_equations.hpp"
-#include "isph/kernel.hpp"
-#include "isph/lattice.hpp"
-#include "isph/neighbour_search.hpp"
-#include "isph/simulation.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/sph/governing_equations.hpp"
+#include "isph/sph/kernel.hpp"
+#include "isph/sph/lattice.hpp"
+#include "isph/sph/neighbour_search.hpp"
+#include "isph/simulation/simulation.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/scheme_weakly_compressible.hpp"
+#include "isph/projections/scheme_weakly_compressible.hpp"
 #include "scene/run_scene.hpp"
 #include "scene/plan.hpp"
 #include "scene/sweep.hpp"

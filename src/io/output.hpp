@@ -14,8 +14,8 @@ a half-written file, only complete earlier ones.
 #include <utility>
 #include <vector>
 
-#include "isph/flow_diagnostics.hpp"
-#include "isph/particles.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
+#include "isph/sph/particles.hpp"
 
 namespace isph {
 

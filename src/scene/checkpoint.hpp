@@ -11,7 +11,7 @@ for its wall-time columns, the same files at the output times.
 
 What the state must hold is everything a step reads that an earlier step
 wrote: the particles and the boundary map (SimulationState,
-isph/simulation.hpp), and the PPE solver's multigrid hierarchy with its
+isph/simulation/simulation.hpp), and the PPE solver's multigrid hierarchy with its
 reuse counters (PressurePoissonSolver::CarriedState): the default `amg`
 preconditioner reuses the set-up of an earlier step for up to
 `solver.amg_rebuild_steps` solves, so a resumed solver that built a fresh
@@ -78,7 +78,7 @@ checksums agree.
 #include <utility>
 #include <vector>
 
-#include "isph/simulation.hpp"
+#include "isph/simulation/simulation.hpp"
 #include "scene/scene.hpp"
 
 namespace isph {

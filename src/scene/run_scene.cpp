@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "io/output.hpp"
-#include "isph/flow_diagnostics.hpp"
-#include "isph/simulation.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
+#include "isph/simulation/simulation.hpp"
 #include "scene/checkpoint.hpp"
 
 #ifndef ISPH_VERSION

@@ -45,8 +45,8 @@ them) are measurements and differ from run to run.
 #include <string>
 #include <vector>
 
-#include "isph/boundaries.hpp"
-#include "isph/particles.hpp"
+#include "isph/boundaries/boundaries.hpp"
+#include "isph/sph/particles.hpp"
 #include "scene/scene.hpp"
 
 namespace isph {

@@ -118,7 +118,7 @@ const std::vector<Key>& keys() {
        "weakly_compressible: C_a of the acoustic step limit dt <= C_a h / (c0 + max|v|)", {0, 1}},
       {"shifting.method", "none", "-", Kind::Text,
        "particle shifting after each step (an extension, not the paper's): none, lind_2012 (Fickian, "
-       "[Lind2012]) or xu_2009 [Xu2009] (src/isph/particle_shifting.hpp)"},
+       "[Lind2012]) or xu_2009 [Xu2009] (src/isph/projections/particle_shifting.hpp)"},
       // Published A lies in 1-10 (Chrono's default 2, PySPH's up to 10); at 100
       // every shift of a moving flow is at the cap (shifting.max_over_dx).
       {"shifting.lind_A", 2.0, "-", Kind::Number, "lind_2012: A of D = A h |v| dt [Skillen2013, Eq. (13)]", {0, 100}},
@@ -150,7 +150,7 @@ const std::vector<Key>& keys() {
        {1, 1e12}},
       {"run.memory_limit_mib", 0.0, "MiB", Kind::Number,
        "largest memory a run may need (isph info's estimate); 0: the machine's available memory less 10 %", {0, 1e9}},
-      // The measured failure detectors (src/isph/failure_detectors.hpp).
+      // The measured failure detectors (src/isph/diagnostics/failure_detectors.hpp).
       {"detectors.action", "record", "-", Kind::Text,
        "record (the first trip of each measured detector goes to run.json, the run goes on) or stop (exit 3)"},
       // Below 1 U even a column at rest released would trip it.

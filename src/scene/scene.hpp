@@ -28,8 +28,8 @@ an unknown method name.
 #include <string>
 #include <vector>
 
-#include "isph/geometry.hpp"
-#include "isph/isph_parameters.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/projections/isph_parameters.hpp"
 
 namespace isph {
 

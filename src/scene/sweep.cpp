@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "io/output.hpp"
-#include "isph/failure_detectors.hpp"
+#include "isph/diagnostics/failure_detectors.hpp"
 #include "scene/checkpoint.hpp"
 #include "scene/run_scene.hpp"
 #include "scene/scene.hpp"

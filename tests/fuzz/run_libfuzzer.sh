@@ -19,7 +19,7 @@ exe="$work/scene_reader_fuzzer"
 clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
   -I"$source_dir/src" -I"$source_dir/tests" -I/usr/include/eigen3 \
   "$source_dir/tests/fuzz/libfuzzer_scene_reader.cpp" "$source_dir/tests/fuzz/scene_reader_target.cpp" \
-  "$source_dir/src/scene/scene.cpp" "$source_dir/src/isph/geometry.cpp" -o "$exe"
+  "$source_dir/src/scene/scene.cpp" "$source_dir/src/isph/boundaries/geometry.cpp" -o "$exe"
 cp "$source_dir"/tests/fuzz_corpus/*.json "$source_dir"/reproduce/scenes/*.json "$work/corpus/"
 cd "$work"
 "$exe" -runs="$runs" -max_len=8192 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 corpus

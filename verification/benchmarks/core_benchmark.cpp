@@ -14,10 +14,10 @@
 #include <random>
 #include <vector>
 
-#include "isph/kernel.hpp"
-#include "isph/lattice.hpp"
-#include "isph/neighbour_search.hpp"
-#include "isph/sph_operators.hpp"
+#include "isph/sph/kernel.hpp"
+#include "isph/sph/lattice.hpp"
+#include "isph/sph/neighbour_search.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace {
 

@@ -41,14 +41,14 @@
 #include <vector>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/geometry.hpp"
-#include "isph/ppe_krylov.hpp"
-#include "isph/ppe_multigrid.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/pressure/ppe_krylov.hpp"
+#include "isph/pressure/ppe_multigrid.hpp"
 #ifdef ISPH_HAVE_HYPRE
-#include "isph/ppe_solver_hypre.hpp"
+#include "isph/pressure/ppe_solver_hypre.hpp"
 #endif
-#include "isph/projection_divergence_free.hpp"
-#include "isph/step_workspace.hpp"
+#include "isph/projections/projection_divergence_free.hpp"
+#include "isph/projections/step_workspace.hpp"
 
 namespace {
 

@@ -17,8 +17,8 @@
 #include <cstdlib>
 
 #include "cli/openmp_wait.hpp"
-#include "isph/geometry.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/simulation/simulation.hpp"
 
 using namespace isph;
 

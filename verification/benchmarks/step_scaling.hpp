@@ -33,8 +33,8 @@ Nothing here asserts a time: the machine is shared, timings are reported.
 #include <utility>
 #include <vector>
 
-#include "isph/geometry.hpp"
-#include "isph/simulation.hpp"
+#include "isph/boundaries/geometry.hpp"
+#include "isph/simulation/simulation.hpp"
 
 namespace isph::scaling {
 

@@ -65,7 +65,7 @@ column.
 #include <string>
 #include <vector>
 
-#include "isph/flow_diagnostics.hpp"
+#include "isph/diagnostics/flow_diagnostics.hpp"
 #include "scene/scene.hpp"
 
 namespace fs = std::filesystem;

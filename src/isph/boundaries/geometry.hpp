@@ -1,0 +1,66 @@
+/**
+# Lattice geometries of the paper's scenes (§6)
+
+Helpers that turn the dimensions of a tank, a gate or an orifice into the
+boxes of lattice nodes of `LatticeGeometry` (boundaries.hpp). Lengths are in
+metres and rounded to whole particle spacings; node (a, b) sits at
+(a dx, b dx), with the bed's wall line at b = 0 and the upstream wall's at
+a = 0, so the first fluid node is (1, 1).
+
+The scene files (src/scene/scene.hpp) fill these structures; every choice the paper
+leaves open (gate thickness, opening, downstream length) is a field here
+and is recorded in paper/errata.md (E-14).
+*/
+#pragma once
+
+#include "isph/boundaries/boundaries.hpp"
+
+namespace isph {
+
+/// A closed tank with an open top (the hydrostatic tank).
+[[nodiscard]] LatticeGeometry tank_geometry(Real width, Real depth, Real wall_height, Real dx);
+
+/// The §6.1 gate: a tank of `tank_length` holding water `depth` deep behind
+/// a vertical plate (upstream face at x = tank_length + dx, the first node
+/// beyond the water), `gate_thickness` thick, whose lip is `opening` above
+/// the bed and whose top is at `gate_top`; a horizontal bed continues
+/// `downstream_length` beyond the plate and ends open, or at a vertical wall.
+/// Variants: `gate = false` (the gate removed: a dry-bed dam break) and
+/// `orifice = true` (the plate reaches the bed and has an opening
+/// `orifice_height` high whose lower edge is `orifice_bottom` above the bed).
+struct GateDimensions {
+  Real tank_length = 0.15;       ///< §6.1
+  Real depth = 0.15;             ///< §6.1
+  Real wall_height = 0.35;       ///< height of the upstream tank wall
+  bool gate = true;              ///< false: no plate (dam break)
+  Real gate_top = 0.35;          ///< §6.1 "gate height" (errata E-14)
+  Real opening = 0.035;          ///< bed to lip; not given by the paper (E-14)
+  Real gate_thickness = 0.014;   ///< at least 4 dx so that each face has wall + 2 dummies (E-14)
+  bool orifice = false;          ///< Fig. 10
+  Real orifice_bottom = 0.055;   ///< Fig. 10: lower edge above the bed
+  Real orifice_height = 0.045;   ///< Fig. 10
+  Real downstream_length = 0.3;  ///< bed beyond the plate
+  bool end_wall = false;         ///< a vertical wall at the end of the bed (Fig. 5)
+  Real end_wall_height = 0.2;
+};
+[[nodiscard]] LatticeGeometry gate_geometry(const GateDimensions& d, Real dx);
+
+/// x of the plate's faces (upstream, downstream) and of the end of the bed [m].
+struct GateStations {
+  Real gate_upstream = 0, gate_downstream = 0, bed_end = 0;
+};
+[[nodiscard]] GateStations gate_stations(const GateDimensions& d, Real dx);
+
+/// How many particles `lay_particles` will lay for a geometry, bounded from
+/// above in O(number of boxes), without laying any: the water boxes' nodes,
+/// plus, for each solid box, its nodes within 3 lattice steps of the box's
+/// own edge (only those can be within 3 steps of a flow node, the reach of
+/// the wall and dummy rows) and within 3 steps of the flow box. Exact for
+/// boxes that do not overlap; overlapping corners are counted twice. Used
+/// to refuse a scene that would not fit in memory before anything is laid.
+[[nodiscard]] double particle_count_bound(const LatticeGeometry& g);
+
+/// The flow box of a geometry in metres.
+[[nodiscard]] BoundaryMap::Box flow_box_m(const LatticeGeometry& g);
+
+}  // namespace isph

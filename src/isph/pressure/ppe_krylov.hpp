@@ -1,0 +1,301 @@
+/**
+# §4, the Krylov solver of the PPE: preconditioned BiCGSTAB in one team
+
+The PPE matrix is not symmetric (the dummy rule of §3.5 folds a dummy's
+coefficient onto its wall in the fluid row only), so conjugate gradients has
+no theory here; BiCGSTAB [vanderVorst1992, Alg. 1] needs only products with
+K and two applications of the preconditioner M per iteration:
+
+    r = b - K x, r0 = r, rho = alpha = omega = 1, v = p = 0
+    repeat:
+      rho' = r0.r;  beta = (rho'/rho)(alpha/omega);  rho = rho'
+      p = r + beta (p - omega v);  y = M^{-1} p;  v = K y
+      alpha = rho / (r0.v);  s = r - alpha v
+      z = M^{-1} s;  t = K z;  omega = (t.s)/(t.t)
+      x += alpha y + omega z;  r = s - omega t
+    until |r| <= tol |b|
+
+It replaces Eigen's BiCGSTAB for three measured reasons: Eigen runs the
+vector operations on one thread and opens a parallel region per product
+(two per iteration: the second core idles, and a busy core stalls every
+region); it reports the recurrence residual, not |b - K x|; and its
+iteration count restarts from 0 after a breakdown (research/code-review.md,
+R2). Here the whole solve is one parallel region (team_linear_algebra.hpp),
+deterministic at any thread count, and the residual reported is the true one,
+computed after the last iteration.
+
+GMRES (`solver.krylov = gmres`, the default) [Saad2003, Alg. 9.5] is the
+other method for a non-symmetric K. It builds an orthonormal basis V of the
+Krylov space of K M^{-1}, one vector an iteration, and takes the x = x0 +
+M^{-1} V y whose residual is least; a Givens rotation an iteration keeps that
+least residual known without forming x. One product with K and one
+application of M an iteration, where BiCGSTAB takes two of each, at the
+price of a Gram-Schmidt sweep against the basis (cheap at the 5-15
+iterations the multigrid leaves) and of the basis itself, 2 x
+`solver.gmres_restart` vectors (20 by default; after that many iterations
+it restarts from the true residual). Measured on the gate of Table 2 at
+the same tolerance (1e-6, multigrid): 12.6 GMRES iterations a step against
+7.6 BiCGSTAB ones, i.e. 12.6 multigrid cycles against 15.3
+(REPORT.md, Performance).
+*/
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "isph/pressure/team_linear_algebra.hpp"
+
+namespace isph {
+
+struct KrylovReport {
+  int iterations = 0;
+  Real residual = 0;  ///< true |b - K x| / |b| at the end
+  bool converged = false;
+};
+
+/// The report of a solve from its squared norms |b|^2 and |b - K x|^2.
+inline KrylovReport krylov_report(int iterations, Real b_norm2, Real r_norm2, Real tol) {
+  KrylovReport report;
+  report.iterations = iterations;
+  report.residual = b_norm2 > 0 ? std::sqrt(r_norm2 / b_norm2) : 0.0;
+  report.converged = std::isfinite(report.residual) && report.residual <= tol;
+  return report;
+}
+
+/// The diagonal (Jacobi) preconditioner, z = D^{-1} r.
+class JacobiPreconditioner {
+ public:
+  void setup(const team::Matrix& K) {
+    inv_diag_ = K.diagonal().cwiseInverse();
+  }
+  /// Every thread of the team calls it.
+  void apply(const team::Vector& r, team::Vector& z) const {
+    team::for_blocks(r.size(), [&](Eigen::Index i, Eigen::Index m) {
+      z.segment(i, m) = inv_diag_.segment(i, m).cwiseProduct(r.segment(i, m));
+    });
+  }
+
+ private:
+  team::Vector inv_diag_;
+};
+
+/// Below this many unknowns the solve runs on one thread: a BiCGSTAB
+/// iteration with its multigrid cycles has some 50 barriers, and at a few
+/// thousand unknowns the work between two barriers is a few microseconds.
+/// Measured at 2 threads (2 cores): with the team from 1024 unknowns the dam
+/// break (5e3 unknowns) ran in 2.84 s instead of 3.24 s on an idle machine,
+/// but in 17.8 s instead of 6.1 s with the other core busy; from 16384 on, the
+/// tank of 1e5 particles runs 2.0 times faster at 2 threads than at 1.
+inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
+
+/// The work vectors of bicgstab, kept by a caller that solves every step so
+/// that no solve allocates them anew.
+struct BicgstabWorkspace {
+  team::Vector r, r0, p, v, y, z, t;
+  team::DotScratch scratch;
+};
+
+/// Solve K x = b to |b - K x| <= tol |b| from the guess in x, with the
+/// preconditioner M (set up for K); at most max_iterations iterations.
+template <class Preconditioner>
+KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector& x,
+                      const Preconditioner& M, Real tol, int max_iterations, BicgstabWorkspace& work) {
+  const Eigen::Index n = K.rows();
+  for (team::Vector* w : {&work.r, &work.r0, &work.p, &work.v, &work.y, &work.z, &work.t}) w->resize(n);
+  team::Vector &r = work.r, &r0 = work.r0, &p = work.p, &v = work.v, &y = work.y, &z = work.z, &t = work.t;
+  team::Vector& s = r;  // s = r - alpha v overwrites r, which is not read again before r = s - omega t
+  team::DotScratch& scratch = work.scratch;
+  scratch.reserve(n);
+  p.setZero();
+  v.setZero();
+  Real b_norm2 = 0, r_norm2 = 0;  // written once, by one thread
+  int iterations = 0;
+#pragma omp parallel if (n >= kTeamSolveMinRows)
+  {
+    int turn = 0;
+    const Real bn2 = team::dot(scratch, turn, b, b);  // every thread gets the same value
+    team::residual(K, x, b, r);
+#pragma omp for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
+    Real rn2 = team::dot(scratch, turn, r, r);
+    const Real target2 = tol * tol * bn2;
+    Real rho = 1, alpha = 1, omega = 1;
+    int k = 0;
+    Real r0_norm2 = rn2;
+    const Real eps2 = std::numeric_limits<Real>::epsilon() * std::numeric_limits<Real>::epsilon();
+    while (rn2 > target2 && k < max_iterations && bn2 > 0) {
+      ++k;
+      Real rho_new = team::dot(scratch, turn, r0, r);
+      if (std::abs(rho_new) < eps2 * r0_norm2) {
+        // r has become orthogonal to the shadow residual r0: restart from
+        // the true residual [vanderVorst1992, §3] (Eigen does the same).
+        team::residual(K, x, b, r);
+#pragma omp for schedule(static)
+        for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
+        rho_new = r0_norm2 = team::dot(scratch, turn, r, r);
+      }
+      const Real beta = (rho_new / rho) * (alpha / omega);
+      rho = rho_new;
+      team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {
+        p.segment(i, m) = r.segment(i, m) + beta * (p.segment(i, m) - omega * v.segment(i, m));
+      });
+      M.apply(p, y);
+      team::multiply(K, y, v);
+      alpha = rho / team::dot(scratch, turn, r0, v);
+      const Real s_norm2 = scratch.reduce(n, turn, [&](Eigen::Index first, Eigen::Index last) {
+        const Eigen::Index len = last - first;
+        s.segment(first, len) -= alpha * v.segment(first, len);
+        return s.segment(first, len).squaredNorm();
+      });
+      if (s_norm2 <= target2) {  // converged half way: x += alpha y
+#pragma omp for schedule(static)
+        for (Eigen::Index i = 0; i < n; ++i) x[i] += alpha * y[i];
+        rn2 = s_norm2;
+        break;
+      }
+      M.apply(s, z);
+      team::multiply(K, z, t);
+      const Real tt = team::dot(scratch, turn, t, t);
+      omega = tt > 0 ? team::dot(scratch, turn, t, s) / tt : 0.0;
+      rn2 = scratch.reduce(n, turn, [&](Eigen::Index first, Eigen::Index last) {
+        const Eigen::Index len = last - first;
+        x.segment(first, len) += alpha * y.segment(first, len) + omega * z.segment(first, len);
+        r.segment(first, len) -= omega * t.segment(first, len);  // r is s
+        return r.segment(first, len).squaredNorm();
+      });
+      if (omega == 0.0) break;  // stagnation
+    }
+    // The true residual, not the recurrence's.
+    team::residual(K, x, b, r);
+    const Real true2 = team::dot(scratch, turn, r, r);
+#pragma omp single
+    {
+      iterations = k;
+      b_norm2 = bn2;
+      r_norm2 = true2;
+    }
+  }
+  return krylov_report(iterations, b_norm2, r_norm2, tol);
+}
+
+/// The work vectors of gmres: the Krylov basis V and the preconditioned
+/// directions Z, restart + 1 and restart vectors, kept between solves.
+struct GmresWorkspace {
+  std::vector<team::Vector> v, z;
+  team::Vector w;
+  team::DotScratch scratch;
+};
+
+/// Solve K x = b to |b - K x| <= tol |b| from the guess in x by restarted
+/// GMRES with right preconditioning [Saad2003, Alg. 9.5, with Z kept as in
+/// its flexible variant, Alg. 9.6]: x = x0 + Z y with z_j = M^{-1} v_j and y
+/// minimising |beta e1 - H y| (Givens rotations, updated per iteration, give
+/// that residual without forming x). One product with K and one application
+/// of M per iteration, where BiCGSTAB needs two of each; the price is the
+/// modified Gram-Schmidt against the basis, O(j n) at iteration j, and
+/// 2 restart + 1 vectors of memory. Deterministic at any thread count: every
+/// thread gets the same dot products and repeats the small dense algebra.
+template <class Preconditioner>
+KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x,
+                   const Preconditioner& M, Real tol, int max_iterations, int restart,
+                   GmresWorkspace& work) {
+  const Eigen::Index n = K.rows();
+  const auto m = static_cast<std::size_t>(std::max(1, restart));
+  if (work.v.size() != m + 1) work.v.assign(m + 1, team::Vector());
+  if (work.z.size() != m) work.z.assign(m, team::Vector());
+  for (auto& v : work.v) v.resize(n);
+  for (auto& z : work.z) z.resize(n);
+  work.w.resize(n);
+  team::DotScratch& scratch = work.scratch;
+  scratch.reserve(n);
+  Real b_norm2 = 0, r_norm2 = 0;
+  int iterations = 0;
+#pragma omp parallel if (n >= kTeamSolveMinRows)
+  {
+    int turn = 0;
+    std::vector<Real> H((m + 1) * m, 0.0), g(m + 1, 0.0), cs(m, 0.0), sn(m, 0.0), y(m, 0.0);
+    auto h = [&](std::size_t i, std::size_t j) -> Real& { return H[i * m + j]; };
+    const Real bn2 = team::dot(scratch, turn, b, b);
+    const Real target = tol * std::sqrt(bn2);
+    int k = 0;
+    team::Vector& v0 = work.v[0];
+    team::residual(K, x, b, v0);
+    Real beta = std::sqrt(team::dot(scratch, turn, v0, v0));
+    while (beta > target && k < max_iterations && bn2 > 0) {
+      const Real inv_beta = 1.0 / beta;
+      team::for_blocks(n, [&](Eigen::Index i, Eigen::Index len) { v0.segment(i, len) *= inv_beta; });
+      std::fill(g.begin(), g.end(), 0.0);
+      g[0] = beta;
+      std::size_t j = 0;
+      for (; j < m && k < max_iterations; ++j) {
+        ++k;
+        M.apply(work.v[j], work.z[j]);
+        team::multiply(K, work.z[j], work.w);
+        for (std::size_t i = 0; i <= j; ++i) {  // modified Gram-Schmidt
+          const Real hij = team::dot(scratch, turn, work.w, work.v[i]);
+          h(i, j) = hij;
+          team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
+            work.w.segment(a, len) -= hij * work.v[i].segment(a, len);
+          });
+        }
+        const Real hn = std::sqrt(team::dot(scratch, turn, work.w, work.w));
+        h(j + 1, j) = hn;
+        if (hn > 0) {
+          const Real inv = 1.0 / hn;
+          team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
+            work.v[j + 1].segment(a, len) = inv * work.w.segment(a, len);
+          });
+        }
+        for (std::size_t i = 0; i < j; ++i) {  // the earlier rotations on column j
+          const Real t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
+          h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
+          h(i, j) = t;
+        }
+        const Real d = std::hypot(h(j, j), h(j + 1, j));
+        cs[j] = d > 0 ? h(j, j) / d : 1.0;
+        sn[j] = d > 0 ? h(j + 1, j) / d : 0.0;
+        h(j, j) = d;
+        h(j + 1, j) = 0;
+        g[j + 1] = -sn[j] * g[j];
+        g[j] *= cs[j];
+        if (std::abs(g[j + 1]) <= target || hn == 0) {
+          ++j;
+          break;
+        }
+      }
+      // y = H^{-1} g (upper triangular, j x j), x += Z y
+      for (std::size_t r = j; r-- > 0;) {
+        Real t = g[r];
+        for (std::size_t c = r + 1; c < j; ++c) t -= h(r, c) * y[c];
+        y[r] = h(r, r) != 0 ? t / h(r, r) : 0.0;
+      }
+      team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
+        for (std::size_t c = 0; c < j; ++c) x.segment(a, len) += y[c] * work.z[c].segment(a, len);
+      });
+      team::residual(K, x, b, v0);  // the true residual starts the next cycle
+      beta = std::sqrt(team::dot(scratch, turn, v0, v0));
+      // If the rotations said converged but the true residual did not follow
+      // (round-off), the loop restarts from the true residual.
+    }
+    const Real true2 = beta * beta;
+#pragma omp single
+    {
+      iterations = k;
+      b_norm2 = bn2;
+      r_norm2 = true2;
+    }
+  }
+  return krylov_report(iterations, b_norm2, r_norm2, tol);
+}
+
+/// The same with work vectors of its own (tests, benchmarks).
+template <class Preconditioner>
+KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector& x,
+                      const Preconditioner& M, Real tol, int max_iterations) {
+  BicgstabWorkspace work;
+  return bicgstab(K, b, x, M, tol, max_iterations, work);
+}
+
+}  // namespace isph

@@ -1,0 +1,401 @@
+#include "isph/pressure/ppe_multigrid.hpp"
+
+#include "isph/pressure/team_linear_algebra.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace isph {
+
+namespace {
+
+using Matrix = SmoothedAggregationAmg::Matrix;
+
+// Steps 1-2 of the header: the strong neighbours of each row and the greedy
+// aggregation of [VanekMandelBrezina1996, §3]. Returns the aggregate of every
+// row and sets `count` to the number of aggregates.
+std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
+  const auto n = static_cast<int>(K.rows());
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  const Real* value = K.valuePtr();
+  std::vector<Real> diag(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (inner[k] == i) diag[static_cast<std::size_t>(i)] = value[k];
+    }
+  }
+  // strong[k]: the entry k = (i, j), j != i, passes |k_ij| >= theta sqrt(k_ii k_jj)
+  std::vector<char> strong(static_cast<std::size_t>(outer[n]), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int j = inner[k];
+      strong[static_cast<std::size_t>(k)] =
+          j != i && std::abs(value[k]) >= theta * std::sqrt(diag[static_cast<std::size_t>(i)] *
+                                                             diag[static_cast<std::size_t>(j)]);
+    }
+  }
+  std::vector<int> agg(static_cast<std::size_t>(n), -1);
+  // A row with no coupling at all (a Dirichlet row of the stable numbering,
+  // poisson_solver.cpp) belongs to no aggregate: the smoother solves it
+  // exactly, and the coarse levels never see it.
+  constexpr int kIsolated = -2;
+  for (int i = 0; i < n; ++i) {
+    if (outer[i + 1] - outer[i] <= 1) agg[static_cast<std::size_t>(i)] = kIsolated;
+  }
+  count = 0;
+  // Pass 1: a row whose strong neighbours are all free starts an aggregate.
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<std::size_t>(i)] != -1) continue;
+    bool free = true;
+    for (int k = outer[i]; k < outer[i + 1] && free; ++k) {
+      if (strong[static_cast<std::size_t>(k)] && agg[static_cast<std::size_t>(inner[k])] >= 0) free = false;
+    }
+    if (!free) continue;
+    agg[static_cast<std::size_t>(i)] = count;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (strong[static_cast<std::size_t>(k)]) agg[static_cast<std::size_t>(inner[k])] = count;
+    }
+    ++count;
+  }
+  // Pass 2: the rest join the aggregate of their strongest aggregated
+  // neighbour (of pass 1 only: no chains).
+  std::vector<int> pass1(agg);
+  for (int i = 0; i < n; ++i) {
+    if (pass1[static_cast<std::size_t>(i)] != -1) continue;
+    Real best = 0;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int a = pass1[static_cast<std::size_t>(inner[k])];
+      if (strong[static_cast<std::size_t>(k)] && a >= 0 && std::abs(value[k]) > best) {
+        best = std::abs(value[k]);
+        agg[static_cast<std::size_t>(i)] = a;
+      }
+    }
+  }
+  // Pass 3: what is still free starts aggregates with its free strong neighbours.
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<std::size_t>(i)] != -1) continue;
+    agg[static_cast<std::size_t>(i)] = count;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (strong[static_cast<std::size_t>(k)] && agg[static_cast<std::size_t>(inner[k])] < 0) {
+        agg[static_cast<std::size_t>(inner[k])] = count;
+      }
+    }
+    ++count;
+  }
+  for (auto& a : agg) a = std::max(a, -1);
+  return agg;
+}
+
+// Rows of a sparse matrix built in parallel in one pass: each thread takes a
+// contiguous range of the n rows and appends each row (its columns sorted)
+// to buffers of its own, with the per-thread state make_state() gives; the
+// ranges are then copied into the matrix in order, so it is allocated once,
+// at its exact size, and is the same at any thread count.
+// build(state, i, columns, values) appends row i and returns its length.
+template <class MakeState, class BuildRow>
+Matrix rows_in_parallel(int n, int cols, MakeState&& make_state, BuildRow&& build) {
+  struct Part {
+    int first = 0, last = 0;
+    std::vector<int> length, columns;
+    std::vector<Real> values;
+  };
+  std::vector<Part> parts;
+  Matrix M(n, cols);
+  int* outer = M.outerIndexPtr();
+  outer[0] = 0;
+#pragma omp parallel
+  {
+#pragma omp single
+    parts.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    Part& part = parts[t];
+    const auto threads = static_cast<long>(parts.size());
+    part.first = static_cast<int>(static_cast<long>(n) * static_cast<long>(t) / threads);
+    part.last = static_cast<int>(static_cast<long>(n) * static_cast<long>(t + 1) / threads);
+    part.length.resize(static_cast<std::size_t>(part.last - part.first));
+    auto state = make_state();
+    for (int i = part.first; i < part.last; ++i) {
+      part.length[static_cast<std::size_t>(i - part.first)] = build(state, i, part.columns, part.values);
+    }
+  }
+  for (const Part& part : parts) {
+    for (int i = part.first; i < part.last; ++i) {
+      outer[i + 1] = outer[i] + part.length[static_cast<std::size_t>(i - part.first)];
+    }
+  }
+  M.resizeNonZeros(outer[n]);
+  for (const Part& part : parts) {
+    std::copy(part.columns.begin(), part.columns.end(), M.innerIndexPtr() + outer[part.first]);
+    std::copy(part.values.begin(), part.values.end(), M.valuePtr() + outer[part.first]);
+  }
+  return M;
+}
+
+// Step 3: P = (I - omega D^{-1} K) P0, row by row. Row i of K P0 has the
+// entry sum_{j in aggregate c} k_ij in column c, for the aggregates c of the
+// neighbours of i; P0 adds 1 in column agg(i). Each thread gathers a row in a
+// dense accumulator over the coarse columns (a marker says which are live),
+// so a row costs its entries of K plus a sort of its few columns; each column
+// receives its terms in the order of K's row, whatever the thread count.
+Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
+                             const std::vector<int>& agg, int coarse, Real omega) {
+  const auto n = static_cast<int>(K.rows());
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  const Real* value = K.valuePtr();
+  struct RowGather {
+    std::vector<int> marker, columns;
+    std::vector<Real> sum;
+  };
+  // Row i of P into g.columns (sorted) and g.sum (by column).
+  auto build_row = [&](int i, RowGather& g) {
+    g.columns.clear();
+    const Real scale = -omega * inv_diag[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      const int a = agg[static_cast<std::size_t>(inner[k])];
+      if (a < 0) continue;  // an isolated row: no column of P
+      Real v = scale * value[k];
+      if (inner[k] == i) v += 1.0;  // P0's 1 in column agg(i)
+      const auto au = static_cast<std::size_t>(a);
+      if (g.marker[au] != i) {
+        g.marker[au] = i;
+        g.sum[au] = v;
+        g.columns.push_back(a);
+      } else {
+        g.sum[au] += v;
+      }
+    }
+    std::sort(g.columns.begin(), g.columns.end());
+    return static_cast<int>(g.columns.size());
+  };
+  auto gather = [coarse] {
+    return RowGather{std::vector<int>(static_cast<std::size_t>(coarse), -1), {},
+                     std::vector<Real>(static_cast<std::size_t>(coarse), 0.0)};
+  };
+  return rows_in_parallel(n, coarse, gather,
+                          [&](RowGather& g, int i, std::vector<int>& columns, std::vector<Real>& values) {
+                            const int c = build_row(i, g);
+                            for (int k = 0; k < c; ++k) {
+                              const int col = g.columns[static_cast<std::size_t>(k)];
+                              columns.push_back(col);
+                              values.push_back(g.sum[static_cast<std::size_t>(col)]);
+                            }
+                            return c;
+                          });
+}
+
+Eigen::VectorXd inverse_diagonal(const Matrix& K) {
+  Eigen::VectorXd d = K.diagonal();
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (!(d[i] > 0.0)) throw std::invalid_argument("SmoothedAggregationAmg: a non-positive diagonal entry");
+    d[i] = 1.0 / d[i];
+  }
+  return d;
+}
+
+// Gershgorin's bound of the spectral radius of D^{-1} K: max_i sum_j |k_ij| / k_ii.
+Real jacobi_spectral_bound(const Matrix& K, const Eigen::VectorXd& inv_diag) {
+  Real bound = 0;
+  for (int i = 0; i < K.rows(); ++i) {
+    Real sum = 0;
+    for (Matrix::InnerIterator it(K, i); it; ++it) sum += std::abs(it.value());
+    bound = std::max(bound, sum * inv_diag[i]);
+  }
+  return bound;
+}
+
+
+// C = A B (row-major, Gustavson's row-by-row product) in one pass: each
+// thread takes a contiguous range of rows, gathers each row in a dense
+// accumulator over C's columns (a marker says which are live), sorts its
+// columns (std::sort: the rows of R K have some 150 entries) and appends it
+// to buffers of its own; the ranges are then copied into C in order. Each
+// entry sums its terms in the order of A's row and then B's, so C is the
+// same at any thread count.
+Matrix sparse_product(const Matrix& A, const Matrix& B) {
+  const auto n = static_cast<int>(A.rows());
+  const auto m = static_cast<int>(B.cols());
+  const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
+  const int *bo = B.outerIndexPtr(), *bi = B.innerIndexPtr();
+  const Real *av = A.valuePtr(), *bv = B.valuePtr();
+  struct Accumulator {
+    std::vector<int> marker;
+    std::vector<Real> sum;
+  };
+  auto make_state = [m] {
+    return Accumulator{std::vector<int>(static_cast<std::size_t>(m), -1),
+                       std::vector<Real>(static_cast<std::size_t>(m), 0.0)};
+  };
+  return rows_in_parallel(n, m, make_state,
+                          [&](Accumulator& acc, int i, std::vector<int>& columns, std::vector<Real>& values) {
+                            const std::size_t begin = columns.size();
+                            for (int k = ao[i]; k < ao[i + 1]; ++k) {
+                              const int j = ai[k];
+                              for (int l = bo[j]; l < bo[j + 1]; ++l) {
+                                const auto c = static_cast<std::size_t>(bi[l]);
+                                if (acc.marker[c] != i) {
+                                  acc.marker[c] = i;
+                                  acc.sum[c] = 0;
+                                  columns.push_back(bi[l]);
+                                }
+                                acc.sum[c] += av[k] * bv[l];
+                              }
+                            }
+                            std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
+                            for (std::size_t a = begin; a < columns.size(); ++a) {
+                              values.push_back(acc.sum[static_cast<std::size_t>(columns[a])]);
+                            }
+                            return static_cast<int>(columns.size() - begin);
+                          });
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void SmoothedAggregationAmg::setup(const Matrix& K) {
+  if (K.rows() != K.cols()) throw std::invalid_argument("SmoothedAggregationAmg: the matrix is not square");
+  times_ = {};
+  fine_ = &K;  // level 0 reads the caller's matrix (no copy)
+  // Room for every level up front: growing the vector would copy the levels
+  // (their matrices), the largest allocation of a set-up (heaptrack).
+  levels_.reserve(static_cast<std::size_t>(params_.max_levels));
+  levels_.resize(1);
+  levels_.front().A.resize(0, 0);
+  std::size_t l = 0;
+  while (true) {
+    {
+      Level& fine = levels_[l];
+      const Matrix& A = op(l);
+      fine.inv_diag = inverse_diagonal(A);
+      const auto n = static_cast<int>(A.rows());
+      if (l > 0) {  // the finest level's x and b are the caller's
+        fine.x.resize(n);
+        fine.b.resize(n);
+      }
+      fine.r.resize(n);
+      if (n <= params_.coarse_size || static_cast<int>(levels_.size()) >= params_.max_levels) break;
+      auto t0 = std::chrono::steady_clock::now();
+      int coarse = 0;
+      const std::vector<int> agg = aggregate(A, params_.strength, coarse);
+      times_.aggregation += seconds_since(t0);
+      if (coarse == 0 || coarse >= n) break;  // nothing to coarsen: this is the coarsest level
+      t0 = std::chrono::steady_clock::now();
+      const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
+      fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega);
+      fine.R = fine.P.transpose();
+      times_.prolongation += seconds_since(t0);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    // (R K) P rather than R (K P): R K has a row per coarse node, about a
+    // ninth of the rows of K P, so the product is cheaper and its temporary
+    // the smaller by as much.
+    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l)), levels_[l].P);
+    times_.galerkin += seconds_since(t0);
+    if (levels_.size() == l + 1) levels_.emplace_back();
+    ++l;
+    levels_[l].A = std::move(Ac);
+    levels_[l].P.resize(0, 0);
+    levels_[l].R.resize(0, 0);
+  }
+  levels_.resize(l + 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  coarse_lu_.compute(Eigen::MatrixXd(op(levels_.size() - 1)));
+  times_.coarse = seconds_since(t0);
+}
+
+void SmoothedAggregationAmg::refresh_finest(const Matrix& K) {
+  if (levels_.empty() || K.rows() != rows()) {
+    throw std::logic_error("SmoothedAggregationAmg::refresh_finest: not the size of the hierarchy");
+  }
+  fine_ = &K;
+  levels_.front().inv_diag = inverse_diagonal(K);
+  if (levels_.size() == 1) coarse_lu_.compute(Eigen::MatrixXd(K));
+}
+
+SmoothedAggregationAmg::Hierarchy SmoothedAggregationAmg::hierarchy() const {
+  Hierarchy h;
+  h.fine_rows = rows();
+  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+    h.prolongations.push_back(levels_[l].P);
+    h.coarse_operators.push_back(levels_[l + 1].A);
+  }
+  return h;
+}
+
+void SmoothedAggregationAmg::restore(Hierarchy h) {
+  const std::size_t coarse = h.coarse_operators.size();
+  if (h.prolongations.size() != coarse || coarse + 1 > static_cast<std::size_t>(params_.max_levels)) {
+    throw std::invalid_argument("SmoothedAggregationAmg::restore: prolongations and coarse levels do not pair up");
+  }
+  for (std::size_t l = 0; l < coarse; ++l) {
+    const Eigen::Index fine_rows = l == 0 ? h.fine_rows : h.coarse_operators[l - 1].rows();
+    const Matrix& P = h.prolongations[l];
+    const Matrix& Kc = h.coarse_operators[l];
+    if (P.rows() != fine_rows || P.cols() != Kc.rows() || Kc.rows() != Kc.cols()) {
+      throw std::invalid_argument("SmoothedAggregationAmg::restore: level " + std::to_string(l) +
+                                  " does not fit the level above");
+    }
+  }
+  times_ = {};
+  fine_ = nullptr;  // until refresh_finest
+  levels_.clear();
+  levels_.reserve(static_cast<std::size_t>(params_.max_levels));
+  levels_.resize(coarse + 1);
+  levels_.front().r.resize(h.fine_rows);
+  for (std::size_t l = 0; l < coarse; ++l) {
+    levels_[l].P = std::move(h.prolongations[l]);
+    levels_[l].R = levels_[l].P.transpose();
+    Level& c = levels_[l + 1];
+    c.A = std::move(h.coarse_operators[l]);
+    c.inv_diag = inverse_diagonal(c.A);
+    c.x.resize(c.A.rows());
+    c.b.resize(c.A.rows());
+    c.r.resize(c.A.rows());
+  }
+  // With one level the LU is of the finest K, made by refresh_finest.
+  if (coarse > 0) coarse_lu_.compute(Eigen::MatrixXd(levels_.back().A));
+}
+
+// One V(1,1)-cycle on level l for K_l x = b from x = 0; every loop is a
+// work-sharing loop of the calling team (team_linear_algebra.hpp).
+void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) const {
+  const Level& L = levels_[l];
+  const Matrix& A = op(l);
+  const auto n = static_cast<long>(A.rows());
+  if (l + 1 == levels_.size()) {
+#pragma omp single
+    x = coarse_lu_.solve(b);
+    return;
+  }
+  const Real w = params_.jacobi_weight;
+  team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {  // pre-smoothing from 0
+    x.segment(i, m) = w * L.inv_diag.segment(i, m).cwiseProduct(b.segment(i, m));
+  });
+  team::residual(A, x, b, L.r);
+  const Level& C = levels_[l + 1];
+  team::multiply(L.R, L.r, C.b);  // restrict
+  cycle(l + 1, C.b, C.x);
+  team::multiply_add(L.P, C.x, x);  // prolong and correct
+  team::residual(A, x, b, L.r);
+  team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {  // post-smoothing
+    x.segment(i, m) += w * L.inv_diag.segment(i, m).cwiseProduct(L.r.segment(i, m));
+  });
+}
+
+double SmoothedAggregationAmg::operator_complexity() const {
+  if (levels_.empty()) return 0.0;
+  double total = 0;
+  for (std::size_t l = 0; l < levels_.size(); ++l) total += static_cast<double>(op(l).nonZeros());
+  return total / static_cast<double>(op(0).nonZeros());
+}
+
+}  // namespace isph

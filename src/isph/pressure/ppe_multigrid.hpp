@@ -1,0 +1,127 @@
+/**
+# §4, solved fast: smoothed-aggregation multigrid for the PPE
+
+The PPE of §4 couples every particle to its ~20 neighbours. A Krylov solver
+preconditioned by the diagonal (Jacobi) carries information one kernel
+support per iteration, so its iteration count grows with the number of
+particle layers, about N^(1/2) in 2-D, and the cost of a step as N^(3/2)
+(measured: 118 BiCGSTAB iterations at 1.9e3 unknowns, 171 at 5e3; REPORT.md,
+Performance). Multigrid removes that growth: smooth errors, which Jacobi
+barely touches, are solved on a coarser problem where they are no longer
+smooth, recursively, so the work per digit of accuracy does not grow with N.
+
+The matrix K (the PPE's -A: positive diagonal, non-positive off-diagonals,
+weakly diagonally dominant, an M-matrix, poisson_solver.hpp) changes every
+step as the particles move, so the hierarchy is built from K alone
+(algebraic multigrid) and anew each step. We use smoothed aggregation
+[VanekMandelBrezina1996]:
+
+1. *Strength.* j is a strong neighbour of i if |k_ij| >= theta sqrt(k_ii k_jj)
+   [VanekMandelBrezina1996, Eq. (3.2)]; with the kernel's weights this keeps
+   the nearer half of the support.
+2. *Aggregates.* Greedy: a node whose strong neighbours are all free starts an
+   aggregate with them; the rest join the aggregate of a strong neighbour,
+   and what is still left starts aggregates of its own (their §3, passes 1-3).
+   About 9 fine nodes make one coarse node in 2-D.
+3. *Prolongation.* The tentative P0 is piecewise constant (1 on its
+   aggregate): it reproduces a constant pressure, the kernel of the interior
+   Laplacian. One damped-Jacobi step smooths it,
+   P = (I - omega D^{-1} K) P0,  omega = 4 / (3 rho(D^{-1} K)),
+   with rho bounded by Gershgorin (<= 2 for a diagonally dominant row)
+   [VanekMandelBrezina1996, Eq. (4.1)].
+4. *Coarse operator.* Galerkin, K_c = P^T K P, and the same again on K_c until
+   at most `coarse_size` unknowns are left, which a dense LU solves.
+
+One V(1,1)-cycle, with damped Jacobi (2/3) as the smoother on every level, is
+the preconditioner of BiCGSTAB (ppe_krylov.hpp): K is not quite symmetric
+(0.7 % of its entries, the fluid-wall pairs of the dummy rule), so CG does not
+apply, but the cycle is a fixed linear map and BiCGSTAB takes it as it is.
+Every loop of the cycle is a parallel loop over rows (no Gauss-Seidel, which
+is sequential), so the solve uses every thread.
+
+What it costs and gains is measured, not assumed (REPORT.md, Performance):
+the set-up is paid every step, so at a few thousand unknowns it only breaks
+even with Jacobi; from about 1e4 unknowns on it wins, and its iteration count
+stays nearly flat in N.
+*/
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <vector>
+
+#include "isph/sph/types.hpp"
+
+namespace isph {
+
+class SmoothedAggregationAmg {
+ public:
+  using Matrix = Eigen::SparseMatrix<Real, Eigen::RowMajor, int>;
+  using Vector = Eigen::VectorXd;
+
+  struct Parameters {
+    Real strength = 0.08;       ///< theta of the strength test
+    Real jacobi_weight = 2.0 / 3.0;  ///< damping of the smoother
+    int coarse_size = 64;       ///< at most this many unknowns: dense LU
+    int max_levels = 25;
+  };
+
+  SmoothedAggregationAmg() = default;
+  explicit SmoothedAggregationAmg(Parameters p) : params_(p) {}
+
+  /// Build the hierarchy of K (square, positive diagonal). K is read, not
+  /// copied: it must outlive every apply() until the next setup.
+  void setup(const Matrix& K);
+  /// Keep the hierarchy of an earlier K but smooth with this one (same size):
+  /// the set-up of one step preconditions the next ones (poisson_solver.cpp).
+  void refresh_finest(const Matrix& K);
+  /// The coarse levels of a set-up: all a set-up computes from its K that
+  /// refresh_finest keeps (the finest level is the caller's K, refreshed
+  /// each solve). A checkpoint saves it (scene/checkpoint.hpp), so that a
+  /// resumed run preconditions with the very hierarchy the uninterrupted run
+  /// uses, and so iterates to the same bits.
+  struct Hierarchy {
+    Eigen::Index fine_rows = 0;
+    std::vector<Matrix> prolongations;     ///< P of level l, l = 0 .. levels - 2
+    std::vector<Matrix> coarse_operators;  ///< K of level l + 1 = P_l^T K_l P_l
+  };
+  [[nodiscard]] Hierarchy hierarchy() const;
+  /// Take a saved hierarchy: R, the inverse diagonals and the coarsest LU are
+  /// recomputed from it as setup() computes them. Call refresh_finest(K)
+  /// before the next apply(). Throws std::invalid_argument if the levels do
+  /// not fit together.
+  void restore(Hierarchy h);
+  /// z = one V(1,1)-cycle applied to r, from z = 0: z ~ K^{-1} r. Called by
+  /// every thread of a team (ppe_krylov.hpp), or outside a parallel region.
+  void apply(const Vector& r, Vector& z) const { cycle(0, r, z); }
+
+  [[nodiscard]] int levels() const { return static_cast<int>(levels_.size()); }
+  /// Sum of the non-zeros of every level over those of the finest (~1.3-1.6).
+  [[nodiscard]] double operator_complexity() const;
+  /// Rows of the finest level (its residual vector has one per row; the
+  /// finest operator itself may not be known yet, after restore()).
+  [[nodiscard]] Eigen::Index rows() const { return levels_.empty() ? 0 : levels_.front().r.size(); }
+  /// Where the time of the last set-up went [s].
+  struct SetupTimes {
+    double aggregation = 0, prolongation = 0, galerkin = 0, coarse = 0;
+  };
+  [[nodiscard]] const SetupTimes& setup_times() const { return times_; }
+
+ private:
+  struct Level {
+    Matrix A;        // the operator of this level (the finest: *fine_)
+    Matrix P, R;     // to the next coarser level (empty on the coarsest), R = P^T
+    Vector inv_diag;
+    mutable Vector x, b, r;  // work vectors of the cycle (x, b: of the coarser levels)
+  };
+  void cycle(std::size_t level, const Vector& b, Vector& x) const;
+  [[nodiscard]] const Matrix& op(std::size_t l) const { return l == 0 ? *fine_ : levels_[l].A; }
+
+  Parameters params_;
+  std::vector<Level> levels_;
+  const Matrix* fine_ = nullptr;
+  Eigen::PartialPivLU<Eigen::MatrixXd> coarse_lu_;
+  SetupTimes times_;
+};
+
+}  // namespace isph

@@ -1,0 +1,63 @@
+/**
+# The parameters of one ISPH run
+
+Everything a time step needs, with the paper's values as defaults. Methods
+are chosen by name (the `*_from_name` functions next to each enum); scene
+files (src/scene/scene.hpp) fill this structure.
+*/
+#pragma once
+
+#include <limits>
+#include <string>
+
+#include "isph/boundaries/boundaries.hpp"
+#include "isph/diagnostics/failure_detectors.hpp"
+#include "isph/boundaries/free_surface.hpp"
+#include "isph/projections/particle_shifting.hpp"
+#include "isph/sph/governing_equations.hpp"
+#include "isph/pressure/poisson_solver.hpp"
+#include "isph/pressure/ppe_source.hpp"
+#include "isph/projections/time_step.hpp"
+#include "isph/projections/weakly_compressible_model.hpp"
+
+namespace isph {
+
+
+struct IsphParameters {
+  FluidProperties fluid;
+  Real dx = 0.0035;        ///< initial particle spacing l0 [m] (§6.1)
+  Real h_over_dx = 1.2;    ///< §3.3, errata E-04
+  Real eta_over_h = 0.1;   ///< Eqs. (6), (27), (28), errata E-05
+
+  /// incompressible (the PPE of §4, the paper's) or weakly_compressible
+  /// (an equation of state, the baseline: scheme_weakly_compressible.hpp).
+  Scheme scheme = Scheme::Incompressible;
+  WcsphParameters wcsph;   ///< weakly_compressible only
+  std::string projection = "divergence_free";  ///< or "density_invariant" (incompressible only)
+  DensitySource density_source = DensitySource::AtaieAshtianiShobeyri2008;  ///< projection 2 only
+  /// Projection 1 only: the paper's Eq. (25), or with a density term (density_error_source.hpp, E-13).
+  DensityCorrection density_correction = DensityCorrection::None;
+  PpeParameters ppe;
+  FreeSurfaceParameters free_surface;
+  Real surface_gradient_factor = 2.0;  ///< §3.5: pressure gradient doubled at the surface
+  WallRepulsion repulsion;
+  /// An extension, not the paper's: particle shifting after the step
+  /// (particle_shifting.hpp); none by default.
+  ShiftingParameters shifting;
+  bool no_slip = true;  ///< false: free-slip walls (the viscous term ignores wall and dummy particles)
+  TimeStepParameters time;
+  std::size_t penetration_limit = 0;  ///< fluid particles allowed inside a solid before failing
+  /// Fluid particles allowed outside the flow domain (not through the
+  /// outflow) before the run fails: water lost where it cannot go.
+  std::size_t outside_limit = 0;
+  /// An outflow: fluid particles beyond this x [m] leave the domain and are
+  /// removed (counted, with their mass). Infinity: no outflow.
+  Real outflow_x = std::numeric_limits<Real>::infinity();
+  /// The measured failure detectors: limits, and whether they stop the run.
+  DetectorParameters detectors;
+
+  [[nodiscard]] Real h() const { return h_over_dx * dx; }
+  [[nodiscard]] Real eta() const { return eta_over_h * h(); }
+};
+
+}  // namespace isph

@@ -1,0 +1,91 @@
+#include "isph/sph/sph_operators.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+namespace isph {
+
+namespace {
+inline std::ptrdiff_t count_of(const ParticleSet& s) {
+  return static_cast<std::ptrdiff_t>(s.size());
+}
+}  // namespace
+
+void density_summation(const ParticleSet& s, const NeighbourList& nl,
+                       const CubicSplineKernel2D& kernel, std::span<Real> rho_out) {
+  const Real w0 = kernel.W(0.0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Real rho = s.m[i] * w0;  // the self term j = i of Eq. (2)
+    for (const Index j : nl.of(i)) {
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      rho += s.m[j] * kernel.W(std::sqrt(dx * dx + dy * dy));  // Eq. (2)
+    }
+    rho_out[i] = rho;
+  }
+}
+
+void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
+                           const CubicSplineKernel2D& kernel, std::span<const Real> fx,
+                           std::span<const Real> fy, std::span<Real> div_out) {
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Real sum = 0;
+    for (const Index j : nl.of(i)) {
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));  // grad_i W_ij = F r_ij
+      sum += s.m[j] * F * ((fx[j] - fx[i]) * dx + (fy[j] - fy[i]) * dy);  // Eq. (3)
+    }
+    div_out[i] = sum / s.rho[i];
+  }
+}
+
+void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
+                          const CubicSplineKernel2D& kernel, std::span<const Real> fx,
+                          std::span<const Real> fy, std::span<Real> div_out) {
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Real inv_rho_i2 = 1.0 / (s.rho[i] * s.rho[i]);
+    Real sum = 0;
+    for (const Index j : nl.of(i)) {
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
+      const Real inv_rho_j2 = 1.0 / (s.rho[j] * s.rho[j]);
+      const Real gx = fx[j] * inv_rho_j2 + fx[i] * inv_rho_i2;  // f_j/rho_j^2 + f_i/rho_i^2
+      const Real gy = fy[j] * inv_rho_j2 + fy[i] * inv_rho_i2;
+      sum += s.m[j] * F * (gx * dx + gy * dy);  // Eqs. (4)/(5)
+    }
+    div_out[i] = s.rho[i] * sum;
+  }
+}
+
+void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
+                          const CubicSplineKernel2D& kernel, Real mu, Real eta,
+                          std::span<const Real> vx, std::span<const Real> vy,
+                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only) {
+  const Real eta2 = eta * eta;
+  const Real mu_i_plus_mu_j = 2.0 * mu;  // constant viscosity
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Real ax = 0, ay = 0;
+    for (const Index j : nl.of(i)) {
+      if (fluid_only && s.kind[j] != ParticleKind::Fluid) continue;
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const Real r2 = dx * dx + dy * dy;
+      const Real F = kernel.dWdr_over_r(std::sqrt(r2));
+      const Real rho_sum = s.rho[i] + s.rho[j];
+      // Eq. (6): 4 m_j (mu_i + mu_j) (r_ij . grad_i W_ij) / ((rho_i+rho_j)^2 (r^2+eta^2))
+      const Real c = 4.0 * s.m[j] * mu_i_plus_mu_j * (F * r2) / (rho_sum * rho_sum * (r2 + eta2));
+      ax += c * (vx[i] - vx[j]);
+      ay += c * (vy[i] - vy[j]);
+    }
+    ax_out[i] = ax;
+    ay_out[i] = ay;
+  }
+}
+
+}  // namespace isph

@@ -1,0 +1,113 @@
+/**
+# §3.1 SPH approximations of the operators
+
+With the kernel of §3.2 and the neighbours of §3.4, the continuous operators
+of §2 become sums over neighbours. Notation: r_ij = x_i - x_j, r = |r_ij|,
+grad_i W_ij from Eq. (7), V_ij = V_i - V_j, m_j the particle mass.
+
+- Eq. (2), density by summation:     rho_i = sum_j m_j W_ij (j = i included)
+- Eq. (3), divergence, difference form:
+      div f_i = (1/rho_i) sum_j m_j (f_j - f_i) . grad_i W_ij
+  Exact for a linear field on a full neighbourhood, zero for a constant one.
+  Eq. (3) as printed carries (f_j - f_i); note it: the paper's later Eqs. (20),
+  (25), (26) print (V_i - V_j) instead (errata E-01).
+- Eqs. (4)/(5), divergence, symmetric form:
+      div f_i = rho_i sum_j m_j (f_j/rho_j^2 + f_i/rho_i^2) . grad_i W_ij
+  (Eq. (5) is Eq. (4) for f = V; the print drops m_j, errata E-02). It is not
+  zero for a constant field near a boundary, because sum_j m_j grad_i W_ij only
+  vanishes on a full, symmetric neighbourhood.
+- Eq. (6), laminar viscous term (Morris-type):
+      (mu/rho) lap V_i = sum_j 4 m_j (mu_i + mu_j) (r_ij . grad_i W_ij)
+                         / ((rho_i + rho_j)^2 (r^2 + eta^2)) V_ij,  eta = 0.1 h.
+  eta keeps the denominator away from zero for close pairs.
+- The pressure gradient the projections use, the symmetric form
+      (1/rho_i) grad P_i = sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) grad_i W_ij,
+  which is Eq. (4) written for a gradient. We choose it over the difference
+  form (1/rho_i^2) sum_j m_j (P_j - P_i) grad_i W_ij because it is the form of
+  both papers the projections come from [ShaoLo2003, Eq. (11)]
+  [CumminsRudman1999, §3] and because it is antisymmetric in i and j: the
+  pressure force of i on j is minus that of j on i, so the pressure forces
+  conserve linear momentum exactly. On a full neighbourhood both forms are
+  exact for a linear pressure; at the free surface (P_i = 0, half a
+  neighbourhood) both give half the true gradient, which is what the doubling
+  of §3.5 corrects.
+
+Each operator evaluates every particle i of the set (fluid, wall and dummy);
+the caller reads the entries it needs. Inputs and outputs are plain arrays so
+that tests can feed manufactured fields. Loops run in parallel over i with
+OpenMP; each i writes only its own entry, so results do not depend on the
+thread count.
+*/
+#pragma once
+
+#include <cmath>
+#include <span>
+
+#include "isph/sph/kernel.hpp"
+#include "isph/sph/neighbour_search.hpp"
+#include "isph/sph/particles.hpp"
+#include "isph/sph/types.hpp"
+
+namespace isph {
+
+/// eta of Eqs. (6), (27), (28): 0.1 h, as the paper (after [Monaghan1992]).
+[[nodiscard]] inline Real default_eta(const CubicSplineKernel2D& kernel) {
+  return 0.1 * kernel.h();
+}
+
+/// Eq. (2): rho_i = sum_j m_j W_ij over the neighbours and i itself.
+void density_summation(const ParticleSet& s, const NeighbourList& nl,
+                       const CubicSplineKernel2D& kernel, std::span<Real> rho_out);
+
+/// Eq. (3): difference-form divergence of (fx, fy), using s.rho and s.m.
+void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
+                           const CubicSplineKernel2D& kernel, std::span<const Real> fx,
+                           std::span<const Real> fy, std::span<Real> div_out);
+
+/// Eqs. (4)/(5): symmetric-form divergence of (fx, fy), using s.rho and s.m.
+void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
+                          const CubicSplineKernel2D& kernel, std::span<const Real> fx,
+                          std::span<const Real> fy, std::span<Real> div_out);
+
+/// Eq. (6): (mu/rho) lap V of the velocity (vx, vy), constant viscosity mu.
+/// With `fluid_only`, wall and dummy neighbours are left out (free-slip walls).
+void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
+                          const CubicSplineKernel2D& kernel, Real mu, Real eta,
+                          std::span<const Real> vx, std::span<const Real> vy,
+                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only = false);
+
+/// (1/rho) grad P in the symmetric form (see the header), where particle i
+/// reads the pressure of neighbour j as p_seen(i, j) (a dummy's depends on
+/// who looks, boundaries.hpp). Inline template: one loop for every caller.
+template <class PressureSeen>
+void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& nl,
+                                     const CubicSplineKernel2D& kernel, std::span<const Real> p,
+                                     PressureSeen&& p_seen, std::span<Real> gx_out,
+                                     std::span<Real> gy_out) {
+  const auto n = static_cast<std::ptrdiff_t>(s.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Real pi_over_rho_i2 = p[i] / (s.rho[i] * s.rho[i]);
+    Real gx = 0, gy = 0;
+    for (const Index j : nl.of(i)) {
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
+      const Real c = s.m[j] * (pi_over_rho_i2 + p_seen(i, j) / (s.rho[j] * s.rho[j])) * F;
+      gx += c * dx;  // [ShaoLo2003, Eq. (11)]: m_j (P_i/rho_i^2 + P_j/rho_j^2) grad_i W_ij
+      gy += c * dy;
+    }
+    gx_out[i] = gx;
+    gy_out[i] = gy;
+  }
+}
+
+/// (1/rho) grad P in the symmetric form, of the pressure p as it stands.
+inline void pressure_gradient_over_rho(const ParticleSet& s, const NeighbourList& nl,
+                                       const CubicSplineKernel2D& kernel, std::span<const Real> p,
+                                       std::span<Real> gx_out, std::span<Real> gy_out) {
+  pressure_gradient_over_rho_seen(
+      s, nl, kernel, p, [&p](std::size_t, Index j) { return p[j]; }, gx_out, gy_out);
+}
+
+}  // namespace isph
