@@ -88,6 +88,22 @@ add_test(NAME fuzz.SceneFuzz.MutatedInputsAreReadOrRefused
 set_tests_properties(fuzz.SceneFuzz.MutatedInputsAreReadOrRefused PROPERTIES LABELS fuzz
                      ENVIRONMENT "ISPH_FUZZ_INPUTS=20000")
 
+# The layers of the library's rooms and of the suite (src/isph/README.md):
+# tests/check_layers.py fails naming each include that points to its own
+# layer or above, a file loose in src/isph/ or missing from its room's
+# README; the checker itself reports a planted fault of each kind. Label
+# unit: under a second. Without python3 it is skipped (exit 77).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME unit.layers
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --root ${PROJECT_SOURCE_DIR})
+  add_test(NAME unit.layers_checker COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --self-test)
+  set_tests_properties(unit.layers_checker PROPERTIES LABELS unit)
+else()
+  add_test(NAME unit.layers COMMAND sh -c "echo 'SKIP: python3 was not found when this build was configured'; exit 77")
+endif()
+set_tests_properties(unit.layers PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # The mutation smoke suite (tests/mutation/README.md): on demand only, never
 # part of ctest or of a preset; it builds a scratch copy of the tree (minutes).
 add_custom_target(mutation-smoke

@@ -561,6 +561,16 @@ class Book:
             out.append(self.rewrite_line(line, base, eq_links))
         return "\n".join(out)
 
+    def named_paths(self, base: str, name: str) -> list[str]:
+        """The repository paths a file name in the text of `base` may mean:
+        beside `base`, from the root, and, in a source of the library, a bare
+        name in any of its rooms (src/isph/*/: its file names are unique)."""
+        paths = [os.path.normpath(os.path.join(os.path.dirname(base), name)), os.path.normpath(name)]
+        if "/" not in name and base.startswith("src/isph/"):
+            paths += sorted(os.path.relpath(p, self.root)
+                            for p in glob.glob(str(self.root / "src/isph/*" / glob.escape(name))))
+        return paths
+
     def rewrite_line(self, line: str, base: str, eq_links: bool) -> str:
         kept: list[str] = []
 
@@ -579,8 +589,7 @@ class Book:
             k = int(m.group(1))
             if k in code_spans:
                 content = code_spans[k]
-                for cand in (os.path.normpath(os.path.join(os.path.dirname(base), content)),
-                             os.path.normpath(content)):
+                for cand in self.named_paths(base, content):
                     if cand in self.ids:
                         return keep(f"[{kept[k]}](#{self.ids[cand]})")
             return m.group(0)
@@ -620,8 +629,7 @@ class Book:
                           eqs, line)
             line = re.sub(r"\bEq\.\s(\d{1,2})\b(?![.\d])", bare, line)  # "Eq. 2" unbracketed
         def bare_path(m: re.Match) -> str:
-            for cand in (os.path.normpath(os.path.join(os.path.dirname(base), m.group(1))),
-                         os.path.normpath(m.group(1))):
+            for cand in self.named_paths(base, m.group(1)):
                 if cand in self.ids:
                     return keep(f"[{m.group(1)}](#{self.ids[cand]})")
             return m.group(0)
