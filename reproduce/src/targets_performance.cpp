@@ -8,12 +8,12 @@ Speed is only ever reported (every comparison of this target is of kind
 "report"); its quick ranges check that the pipeline produced finite,
 physical numbers, never a speed.
 
-Everything here runs on ONE OpenMP thread (omp_set_num_threads(1) for the
-duration of the target, restored after): the peers' numbers are for one
-core, and one thread is also the measurement least disturbed by another
-process on a shared two-core machine (two OpenMP threads wait at every
-barrier of the PPE for the slower core). The 1-minute load average at the
-start and end of the target is written beside the numbers.
+Sections 1-3 run on ONE OpenMP thread (omp_set_num_threads(1), restored
+after): the peers' numbers are for one core, and one thread is also the
+measurement least disturbed by another process on a shared two-core machine
+(two OpenMP threads wait at every barrier for the slower core). Section 4
+measures exactly that. The 1-minute load average at the start and end of the
+target is written beside the numbers.
 
 1. *The dam break of Koshizuka & Oka (1996)*, ko_dam_break.json: a 1 m x 2 m
    column in a 4 m closed tank, dx = 0.02 m, C = 0.4, to 0.5 s: the
@@ -43,6 +43,11 @@ start and end of the target is written beside the numbers.
    interior E_d (continuity), the mean PPE iterations per step, and the wall
    time. The default tolerance (1e-5, poisson_solver.hpp) is read off this
    study. OUT/performance/tolerance.csv (gmres), tolerance_bicgstab.csv.
+4. *Two threads*, the dam break with the defaults at 1 and 2 OpenMP
+   threads, then both again while a thread of this program keeps a core
+   busy (BusyCore: what another user's process does on a shared machine):
+   the speed-up of 2 threads over 1, and each busy time over the idle
+   one-thread time. OUT/performance/threads.csv.
 Quick mode (--quick): the dam break at dx = 0.05 m, the sweep at three
 coarse spacings (5 timed steps), the tolerance study at the quick spacing
 of every target (manifest "quick").
@@ -50,11 +55,13 @@ of every target (manifest "quick").
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "isph/diagnostics/flow_diagnostics.hpp"
 #include "reproduce.hpp"
@@ -85,15 +92,39 @@ std::string tolerance_tag(double tol) {
 }
 
 // Sets the OpenMP threads for the lifetime of the object, then restores them.
-class OneThread {
+class Threads {
  public:
-  OneThread() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(previous_); }
-  OneThread(const OneThread&) = delete;
-  OneThread& operator=(const OneThread&) = delete;
+  explicit Threads(int n) : previous_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~Threads() { omp_set_num_threads(previous_); }
+  Threads(const Threads&) = delete;
+  Threads& operator=(const Threads&) = delete;
 
  private:
   int previous_;
+};
+
+// Keeps one core busy while it lives, as another user's process on a shared
+// machine would: a thread of its own (not of OpenMP's team) doing arithmetic
+// without a pause until it is stopped.
+class BusyCore {
+ public:
+  BusyCore()
+      : thread_([this] {
+          volatile double x = 1.0;
+          while (!stop_.load(std::memory_order_relaxed)) {
+            for (int k = 0; k < 100000; ++k) x = x * 1.0000001 + 1e-9;
+          }
+        }) {}
+  ~BusyCore() {
+    stop_.store(true);
+    thread_.join();
+  }
+  BusyCore(const BusyCore&) = delete;
+  BusyCore& operator=(const BusyCore&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
 };
 
 // ------------------------------------------------------------ 1. the dam break
@@ -229,7 +260,6 @@ void scaling_sweep(Context& ctx, const fs::path& dir) {
 // ------------------------------------------------------------ 3. the PPE tolerance
 
 void tolerance_study(Context& ctx, const fs::path& dir) {
-  std::ostringstream remark;
   const double reference = 1e-10;
   const std::vector<double> tolerances = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-8, reference};
   const double t_compare = 0.14;
@@ -274,6 +304,7 @@ void tolerance_study(Context& ctx, const fs::path& dir) {
   const auto ref_surface = surface_at(ref);
   const Summary ref_summary = summary(ref);
   for (const std::string krylov : {"gmres", "bicgstab"}) {
+    std::ostringstream remark;  // one paragraph per method
     std::vector<std::vector<double>> rows;
     const std::string prefix = krylov == "gmres" ? "tol_" : "tol_bicgstab_";
     for (const double tol : tolerances) {
@@ -319,16 +350,73 @@ void tolerance_study(Context& ctx, const fs::path& dir) {
   }
 }
 
+// ------------------------------------------------------------ 4. two threads
+
+void threads_study(Context& ctx, const fs::path& dir) {
+  std::ostringstream remark;
+  const std::vector<std::string> quick_spacing =
+      ctx.quick ? std::vector<std::string>{"numerics.dx=0.05"} : std::vector<std::string>{};
+  struct Configuration {
+    std::string name;
+    int threads;
+    bool busy;
+  };
+  // The one-thread run with the defaults is the dam break of section 1; it
+  // is run again here, beside the others, so that every ratio below is of
+  // runs made one after the other in this target.
+  const Configuration configurations[] = {
+      {"threads1", 1, false}, {"threads2", 2, false}, {"threads1_busy", 1, true}, {"threads2_busy", 2, true}};
+  const unsigned cores = std::thread::hardware_concurrency();
+  double wall[4] = {NAN, NAN, NAN, NAN};
+  double load[4] = {NAN, NAN, NAN, NAN};
+  std::vector<std::vector<double>> rows;
+  int k = 0;
+  for (const Configuration& c : configurations) {
+    const Threads threads(c.threads);
+    std::optional<BusyCore> busy;
+    if (c.busy) busy.emplace();
+    load[k] = load_average_1min();
+    const Run& r = ctx.run("performance_ko_" + c.name, "ko_dam_break.json", quick_spacing);
+    const bool completed = r.outcome.status == RunOutcome::Status::Completed;
+    wall[k] = completed ? r.run_json["wall_time_s"].get<double>() : NAN;
+    if (!completed) remark << "The dam break (" << c.name << ") did not complete: " << r.outcome.message << ". ";
+    rows.push_back({static_cast<double>(c.threads), c.busy ? 1.0 : 0.0, wall[k], load[k]});
+    ++k;
+  }
+  ctx.book->record("performance", "ko_threads_speedup", wall[0] / wall[1]);
+  ctx.book->record("performance", "ko_busy_core_one_thread", wall[2] / wall[0]);
+  ctx.book->record("performance", "ko_busy_core_two_threads", wall[3] / wall[0]);
+  write_csv(dir / "threads.csv",
+            "ko_dam_break.json" + std::string(ctx.quick ? " (quick: dx = 0.05 m)" : "") +
+                ", defaults: OpenMP threads, whether another thread kept a core busy (1) or not (0), wall time "
+                "[s], 1-minute load average before the run; " + ctx.machine + ", " + std::to_string(cores) +
+                " hardware threads",
+            {"threads", "other_core_busy", "wall_time_s", "load_average_1min"}, rows);
+  remark << "Threads (the dam break with the defaults" << (ctx.quick ? ", quick: dx = 0.05 m" : "") << ", " << cores
+         << " hardware threads): 1 thread " << fixed(wall[0], 2) << " s, 2 threads " << fixed(wall[1], 2)
+         << " s (speed-up " << fixed(wall[0] / wall[1], 2) << "); with another thread of this program keeping a core "
+         << "busy throughout: 1 thread " << fixed(wall[2], 2) << " s, 2 threads " << fixed(wall[3], 2)
+         << " s (" << fixed(wall[3] / wall[0], 2) << " x the idle one-thread time). 1-minute load average before "
+         << "each run: " << fixed(load[0], 2) << ", " << fixed(load[1], 2) << ", " << fixed(load[2], 2) << ", "
+         << fixed(load[3], 2) << " (a load above the threads in use means someone else's process shared the cores "
+         << "too, and the two-thread times are then upper bounds).";
+  ctx.book->remark("performance", remark.str());
+}
+
 void performance(Context& ctx) {
   const fs::path dir = ctx.target_dir("performance");
-  const OneThread one_thread;
   const double load_start = load_average_1min();
-  dam_break(ctx);
-  scaling_sweep(ctx, dir);
-  tolerance_study(ctx, dir);
+  {
+    const Threads one_thread(1);
+    dam_break(ctx);
+    scaling_sweep(ctx, dir);
+    tolerance_study(ctx, dir);
+  }
+  threads_study(ctx, dir);
   const double load_end = load_average_1min();
   std::ostringstream remark;
-  remark << "All on 1 OpenMP thread (set by the target); " << ctx.machine << "; 1-minute load average "
+  remark << "Sections 1-3 on 1 OpenMP thread (set by the target), section 4 at 1 and 2; " << ctx.machine
+         << "; 1-minute load average "
          << fixed(load_start, 2) << " at the start of the target and " << fixed(load_end, 2)
          << " at its end (a load above 1 on 2 cores means another process shared the cores: the times are then "
             "upper bounds).";
