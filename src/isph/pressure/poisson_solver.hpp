@@ -30,8 +30,9 @@ or BiCGSTAB (two), warm-started from the previous pressure, to a relative
 residual of 1e-5 (`solver.tolerance`; errata E-20 says what it moves), with
 a preconditioner chosen by name (`solver.preconditioner`):
 - `amg`, the default: smoothed-aggregation multigrid (ppe_multigrid.hpp),
-  whose iteration count does not grow with N (6-8 from 2e3 to 1e5 unknowns,
-  where Jacobi needs 72-490). Its set-up is reused over steps, so the rows
+  whose iteration count does not grow with N (BiCGSTAB: 6-9 from 2e3 to
+  1e5 unknowns on the still tank, where Jacobi needs 72-490; GMRES to 1e-5:
+  10-13 on the gate and the dam break, one cycle an iteration). Its set-up is reused over steps, so the rows
   must keep their order from one step to the next: with `amg` every
   non-dummy particle has a row, a surface particle's the identity row
   P_i = 0, b_i = 0 (decoupled: no interior row has its column), which leaves

@@ -5,8 +5,8 @@ The PPE of §4 couples every particle to its ~20 neighbours. A Krylov solver
 preconditioned by the diagonal (Jacobi) carries information one kernel
 support per iteration, so its iteration count grows with the number of
 particle layers, about N^(1/2) in 2-D, and the cost of a step as N^(3/2)
-(measured: 118 BiCGSTAB iterations at 1.9e3 unknowns, 171 at 5e3; REPORT.md,
-Performance). Multigrid removes that growth: smooth errors, which Jacobi
+(measured: 118 Jacobi-preconditioned BiCGSTAB iterations at 1.9e3
+unknowns, 171 at 5e3; REPORT.md, Performance). Multigrid removes that growth: smooth errors, which Jacobi
 barely touches, are solved on a coarser problem where they are no longer
 smooth, recursively, so the work per digit of accuracy does not grow with N.
 
@@ -33,16 +33,24 @@ step as the particles move, so the hierarchy is built from K alone
    at most `coarse_size` unknowns are left, which a dense LU solves.
 
 One V(1,1)-cycle, with damped Jacobi (2/3) as the smoother on every level, is
-the preconditioner of BiCGSTAB (ppe_krylov.hpp): K is not quite symmetric
-(0.7 % of its entries, the fluid-wall pairs of the dummy rule), so CG does not
-apply, but the cycle is a fixed linear map and BiCGSTAB takes it as it is.
+the preconditioner of the Krylov solver (ppe_krylov.hpp: GMRES by default,
+or BiCGSTAB): K is not quite symmetric (0.7 % of its entries, the fluid-wall
+pairs of the dummy rule), so CG does not apply, but the cycle is a fixed
+linear map and both take it as it is.
 Every loop of the cycle is a parallel loop over rows (no Gauss-Seidel, which
 is sequential), so the solve uses every thread.
 
 What it costs and gains is measured, not assumed (REPORT.md, Performance):
-the set-up is paid every step, so at a few thousand unknowns it only breaks
-even with Jacobi; from about 1e4 unknowns on it wins, and its iteration count
-stays nearly flat in N.
+a set-up costs as much as some twenty cycles (on the dam break, about 7 ms
+at 5.5e3 unknowns, two thirds of it the Galerkin products), so it is reused
+over steps while it still works (poisson_solver.cpp: at most
+`solver.amg_rebuild_steps`, sooner when the iterations grow; on the dam
+break about every third step). Rebuilding every step takes 9-10 iterations
+instead of 12-13 but costs 1.4 times as much in all; so did V(2,2)
+smoothing (9.6 iterations) and a W-cycle (12.0), measured and not taken.
+On the dam break (5.5e3 unknowns) the run with multigrid takes half the time
+of the one with Jacobi, from 1e4 unknowns on it wins by more, and its
+iteration count stays nearly flat in N.
 */
 #pragma once
 
