@@ -213,16 +213,12 @@ Real jacobi_spectral_bound(const Matrix& K, const Eigen::VectorXd& inv_diag) {
 
 // C = A B (row-major, Gustavson's row-by-row product) in one pass: each
 // thread takes a contiguous range of rows, gathers each row in a dense
-// accumulator over C's columns (a marker says which are live) and appends it
+// accumulator over C's columns (a marker says which are live), sorts its
+// columns (std::sort: the rows of R K have some 150 entries) and appends it
 // to buffers of its own; the ranges are then copied into C in order. Each
 // entry sums its terms in the order of A's row and then B's, so C is the
-// same at any thread count. `Columns::Sorted` sorts each row's columns, as
-// Eigen's look-ups (diagonal(), coeff()) need; the intermediate R K of the
-// Galerkin product is only multiplied again, which needs no order, and its
-// rows are the longest of the set-up (about 90 entries): `Columns::AsFound`
-// keeps them in the order they were first met, and saves their sort.
-enum class Columns { Sorted, AsFound };
-Matrix sparse_product(const Matrix& A, const Matrix& B, Columns order) {
+// same at any thread count.
+Matrix sparse_product(const Matrix& A, const Matrix& B) {
   const auto n = static_cast<int>(A.rows());
   const auto m = static_cast<int>(B.cols());
   const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
@@ -251,9 +247,7 @@ Matrix sparse_product(const Matrix& A, const Matrix& B, Columns order) {
                                 acc.sum[c] += av[k] * bv[l];
                               }
                             }
-                            if (order == Columns::Sorted) {
-                              std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
-                            }
+                            std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
                             for (std::size_t a = begin; a < columns.size(); ++a) {
                               values.push_back(acc.sum[static_cast<std::size_t>(columns[a])]);
                             }
@@ -302,12 +296,15 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     // (R K) P rather than R (K P): R K has a row per coarse node, about a
-    // sixth of the rows of K P, and its temporary is the smaller by as much.
-    // Measured on the still tank's PPE (ppe_solver_benchmark --tank, one
-    // thread, min of 7): R (K P) took 10-20 % longer at 1e4 and 1e5
-    // unknowns; leaving R K's rows unsorted cut the Galerkin product by
-    // 10-25 % and the set-up at 1e5 unknowns from 0.31-0.38 s to 0.23 s.
-    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l), Columns::AsFound), levels_[l].P, Columns::Sorted);
+    // sixth of the rows of K P, and its temporary is the smaller by as much
+    // (measured on the still tank's PPE, ppe_solver_benchmark --tank: R (K P)
+    // took 10-20 % longer at 1e4 and 1e5 unknowns). Leaving R K's rows
+    // unsorted (they are only multiplied again) made the set-up at 1e5
+    // unknowns 25 % faster, but it changes the order of the sums of K_c and
+    // so the round-off, and with it Fig. 5's run (gate_wall.json), whose reach
+    // is marginal (errata E-20), failed at t = 0.464 s instead of reaching
+    // 0.53 s: not taken.
+    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l)), levels_[l].P);
     times_.galerkin += seconds_since(t0);
     if (levels_.size() == l + 1) levels_.emplace_back();
     ++l;
