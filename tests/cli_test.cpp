@@ -213,12 +213,23 @@ TEST(CommandLine, OutflowRemovesAndCountsParticles) {
   std::istringstream steps(read(dir / "steps.csv"));
   std::string line;
   std::getline(steps, line);
+  std::size_t fluid_column = 0, removed_column = 0;  // by name: columns may be added
+  {
+    std::istringstream hs(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(hs, c, ','); ++k) {
+      if (c == "fluid_particles") fluid_column = k;
+      if (c == "removed_total") removed_column = k;
+    }
+  }
+  ASSERT_GT(fluid_column, 0U) << line;
+  ASSERT_GT(removed_column, 0U) << line;
   std::size_t last_removed = 0;
   while (std::getline(steps, line)) {
     std::vector<std::string> f;
     std::istringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
-    const std::size_t fluid = std::stoul(f[5]), removed_total = std::stoul(f[18]);
+    const std::size_t fluid = std::stoul(f[fluid_column]), removed_total = std::stoul(f[removed_column]);
     EXPECT_EQ(fluid + removed_total, 21U * 21U) << line;
     last_removed = removed_total;
   }

@@ -139,21 +139,57 @@ TEST(PressurePoisson, RefusesSingularSystemSec4) {
     FAIL() << "a PPE without Dirichlet anchor was solved";
   } catch (const PpeError& e) {
     EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("solver.unanchored_groups"), std::string::npos) << e.what();
   }
+}
+
+// Property: with solver.unanchored_groups = atmospheric, the same unanchored
+// system (every particle declared interior: one group, no anchor) is solved
+// with the air's pressure, P = 0 exactly, at every unknown, and the report
+// counts every unknown as set so; at both preconditioners (jacobi keeps the
+// unknowns alone, amg the stable numbering).
+TEST(PressurePoisson, AtmosphericGroupsTakeTheAirsPressureSec4) {
+  for (const PpePreconditioner pre : {PpePreconditioner::Diagonal, PpePreconditioner::Multigrid}) {
+    Prepared p;
+    p.t.params.ppe.preconditioner = pre;
+    p.t.params.ppe.unanchored_groups = UnanchoredGroups::Atmospheric;
+    std::fill(p.t.s.free_surface.begin(), p.t.s.free_surface.end(), 0);
+    const PpeReport r = p.ws.solve_pressure();
+    EXPECT_GT(r.unknowns, 0u);
+    EXPECT_EQ(r.atmospheric, r.unknowns);
+    for (std::size_t i = 0; i < p.t.s.size(); ++i) EXPECT_EQ(p.t.s.p[i], 0.0) << "particle " << i;
+  }
+}
+
+// Property: where every group has its anchor (the normal tank), the
+// atmospheric choice changes nothing: the same pressures, to the bit, and
+// no particle counted.
+TEST(PressurePoisson, AtmosphericChoiceIsInertWhenEveryGroupIsAnchoredSec4) {
+  Prepared fail(2, testing::kMaxSurfaceJitter), air(2, testing::kMaxSurfaceJitter);
+  air.t.params.ppe.unanchored_groups = UnanchoredGroups::Atmospheric;
+  const PpeReport rf = fail.ws.solve_pressure();
+  const PpeReport ra = air.ws.solve_pressure();
+  EXPECT_EQ(ra.atmospheric, 0u);
+  EXPECT_EQ(rf.iterations, ra.iterations);
+  ASSERT_EQ(fail.t.s.p.size(), air.t.s.p.size());
+  for (std::size_t i = 0; i < fail.t.s.size(); ++i) EXPECT_EQ(fail.t.s.p[i], air.t.s.p[i]) << "particle " << i;
 }
 
 // Property: a solve that does not reach the tolerance stops with its
 // iteration count and residual in the message.
 TEST(PressurePoisson, ReportsNonConvergenceSec4) {
-  Prepared p(3, testing::kMaxSurfaceJitter);
-  p.t.params.ppe.max_iterations = 2;
-  try {
-    (void)p.ws.solve_pressure();
-    FAIL() << "an unconverged solve was accepted";
-  } catch (const PpeError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("did not converge"), std::string::npos) << what;
-    EXPECT_NE(what.find("after 2 BiCGSTAB iterations"), std::string::npos) << what;
+  for (const auto& [krylov, name] : {std::pair{PpeKrylov::Gmres, "GMRES"}, std::pair{PpeKrylov::Bicgstab, "BiCGSTAB"}}) {
+    Prepared p(3, testing::kMaxSurfaceJitter);
+    p.t.params.ppe.max_iterations = 2;
+    p.t.params.ppe.krylov = krylov;
+    try {
+      (void)p.ws.solve_pressure();
+      FAIL() << "an unconverged solve was accepted";
+    } catch (const PpeError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("did not converge"), std::string::npos) << what;
+      EXPECT_NE(what.find(std::string("after 2 ") + name + " iterations"), std::string::npos) << what;
+    }
   }
 }
 

@@ -48,7 +48,7 @@ namespace {
 // (which limit bounded the step).
 std::string steps_header(Scheme scheme) {
   return std::string("step,t,dt,courant,vmax,fluid_particles,surface_particles,ppe_unknowns,ppe_iterations,"
-         "ppe_residual,Ed_interior_continuity,Ed_all_continuity,Ed_interior_summation,"
+         "ppe_residual,ppe_atmospheric,Ed_interior_continuity,Ed_all_continuity,Ed_interior_summation,"
          "Ed_all_summation,mean_abs_interior_summation,penetrations,outside_domain,removed_step,"
          "removed_total,fluid_mass,mass_out,mass_balance,front_x,discharge_gate,t_search,t_density,t_ppe_assembly,t_ppe_solve,t_update,"
          "speed_ratio,closest_pair_dx,density_drift,hydrostatic_error,interior_surface,trip_overspeed,"
@@ -62,7 +62,7 @@ std::string steps_row(const StepReport& r, const Simulation& sim, double front, 
   std::ostringstream o;
   o << std::setprecision(9) << r.step << ',' << r.t << ',' << r.dt << ',' << r.courant << ',' << r.vmax
     << ',' << r.fluid_particles << ',' << r.surface_count << ',' << r.ppe.unknowns << ',' << r.ppe.iterations << ','
-    << r.ppe.residual << ',' << r.error.interior_continuity << ',' << r.error.all_continuity << ','
+    << r.ppe.residual << ',' << r.ppe.atmospheric << ',' << r.error.interior_continuity << ',' << r.error.all_continuity << ','
     << r.error.interior_summation << ',' << r.error.all_summation << ','
     << r.error.interior_mean_abs_summation << ',' << r.penetrations << ',' << r.outside_domain << ','
     << r.removed << ',' << sim.removed_total() << ',' << r.fluid_mass << ',' << sim.mass_out() << ','

@@ -143,6 +143,10 @@ const std::vector<Key>& keys() {
       {"solver.max_iterations", 2000, "-", Kind::Integer, "iteration limit of the PPE solve", {1, 1e7}},
       {"solver.amg_rebuild_steps", 10, "-", Kind::Integer,
        "amg: reuse the multigrid set-up for at most this many steps (sooner if the iterations grow)", {1, 1e6}},
+      {"solver.unanchored_groups", "fail", "-", Kind::Text,
+       "a group of PPE unknowns with no free-surface anchor (a blob cut off from the surface): fail (stop the run, "
+       "naming a particle of it) or atmospheric (its pressure is the air's, P = 0; counted in steps.csv "
+       "ppe_atmospheric; errata E-21)"},
       {"run.penetration_limit", 0, "-", Kind::Integer, "fluid particles allowed inside walls before the run fails", {0, 1e9}},
       {"run.outside_limit", 0, "-", Kind::Integer, "fluid particles allowed outside the domain (not through the outflow) before the run fails", {0, 1e9}},
       {"run.max_steps", 10000000, "-", Kind::Integer,
@@ -392,6 +396,7 @@ void validate(const Scene& s, const Reporter& r) {
   check_name(r, "method.free_surface_pressure", s.text("method.free_surface_pressure"), free_surface_pressure_from_name);
   check_name(r, "solver.preconditioner", s.text("solver.preconditioner"), ppe_preconditioner_from_name);
   check_name(r, "solver.krylov", s.text("solver.krylov"), ppe_krylov_from_name);
+  check_name(r, "solver.unanchored_groups", s.text("solver.unanchored_groups"), unanchored_groups_from_name);
   check_name(r, "detectors.action", s.text("detectors.action"), detector_action_from_name);
   check_name(r, "method.scheme", s.text("method.scheme"), scheme_from_name);
   check_name(r, "shifting.method", s.text("shifting.method"), shifting_method_from_name);
@@ -589,6 +594,7 @@ SceneSetup build_setup(const Scene& s) {
   p.ppe.tolerance = s.number("solver.tolerance");
   p.ppe.max_iterations = s.values.at("solver.max_iterations").get<int>();
   p.ppe.amg_rebuild_steps = s.values.at("solver.amg_rebuild_steps").get<int>();
+  p.ppe.unanchored_groups = unanchored_groups_from_name(s.text("solver.unanchored_groups"));
   p.free_surface.criterion = free_surface_criterion_from_name(s.text("method.free_surface"));
   p.free_surface.beta = s.number("method.beta");
   p.free_surface.position_divergence_threshold = s.number("method.position_divergence_threshold");

@@ -145,7 +145,8 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
   A_.resizeNonZeros(outer[rows]);
 }
 
-void PressurePoissonSolver::check_anchors(const ParticleSet& s) const {
+void PressurePoissonSolver::check_anchors(const ParticleSet& s, UnanchoredGroups policy) {
+  atmospheric_.clear();
   // Every connected group of rows needs a Dirichlet anchor. The quick test:
   // a search from the anchored rows along the matrix's entries; when it
   // reaches every row (the normal case), each group has an anchor. Otherwise
@@ -197,6 +198,20 @@ void PressurePoissonSolver::check_anchors(const ParticleSet& s) const {
   for (int r = 0; r < rows; ++r) {
     if (anchored_[static_cast<std::size_t>(r)]) root_anchored[static_cast<std::size_t>(find(r))] = 1;
   }
+  if (policy == UnanchoredGroups::Atmospheric) {
+    // Each row of an unanchored group becomes P_r = 0: its entries off the
+    // diagonal are zeroed (they all point into the group itself, which is
+    // cut off from every other row), its diagonal set to 1, and solve()
+    // gives it b = 0 and P = 0.
+    atmospheric_.assign(static_cast<std::size_t>(rows), 0);
+    Real* values = A_.valuePtr();
+    for (int r = 0; r < rows; ++r) {
+      if (root_anchored[static_cast<std::size_t>(find(r))]) continue;
+      atmospheric_[static_cast<std::size_t>(r)] = 1;
+      for (int k = outer[r]; k < outer[r + 1]; ++k) values[k] = inner[k] == r ? 1.0 : 0.0;
+    }
+    return;
+  }
   for (int r = 0; r < rows; ++r) {
     if (!root_anchored[static_cast<std::size_t>(find(r))]) {
       const int root = find(r);
@@ -206,7 +221,8 @@ void PressurePoissonSolver::check_anchors(const ParticleSet& s) const {
       std::ostringstream msg;
       msg << "PPE is singular: a connected group of " << size << " unknown particles (one is "
           << to_string(s.kind[i]) << " particle " << i << " at (" << s.x[i] << ", " << s.y[i]
-          << ") m) touches no free-surface particle, so its pressure is undetermined";
+          << ") m) touches no free-surface particle, so its pressure is undetermined "
+          << "(solver.unanchored_groups = atmospheric sets such a group to the air's P = 0)";
       throw PpeError(msg.str());
     }
   }
@@ -225,7 +241,7 @@ void PressurePoissonSolver::assemble(const ParticleSet& s, const NeighbourList& 
   } else {
     fill_rows<PressureLaplacianLee2008>(s, nl, kernel, eta, map, air, dx);
   }
-  check_anchors(s);
+  check_anchors(s, params.unanchored_groups);
 }
 
 template <class Preconditioner>
@@ -297,7 +313,8 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
   // book: ppe_sign
   for (int r = 0; r < rows; ++r) {
     const Index i = particle_of_[static_cast<std::size_t>(r)];
-    const bool dirichlet = dirichlet_rows_ && s.free_surface[i];
+    const bool dirichlet = (dirichlet_rows_ && s.free_surface[i]) ||
+                           (!atmospheric_.empty() && atmospheric_[static_cast<std::size_t>(r)]);
     b_[r] = dirichlet ? 0.0 : -source[i];  // -A P = -b
     x_[r] = dirichlet ? 0.0 : s.p[i];       // warm start
   }
@@ -335,9 +352,20 @@ PpeReport PressurePoissonSolver::solve(ParticleSet& s, std::span<const Real> sou
     if (!ok || !(report.residual <= params.tolerance) || !x_.allFinite()) {
       std::ostringstream msg;
       msg << "PPE did not converge: relative residual " << report.residual << " after "
-          << report.iterations << " BiCGSTAB iterations (tolerance " << params.tolerance
+          << report.iterations << " "
+          << (params.krylov == PpeKrylov::Gmres && params.preconditioner != PpePreconditioner::IncompleteLUT
+                  ? "GMRES"
+                  : "BiCGSTAB")
+          << " iterations (tolerance " << params.tolerance
           << ", limit " << params.max_iterations << ", " << rows << " unknowns)";
       throw PpeError(msg.str());
+    }
+  }
+  if (!atmospheric_.empty()) {
+    for (int r = 0; r < rows; ++r) {
+      if (!atmospheric_[static_cast<std::size_t>(r)]) continue;
+      x_[r] = 0.0;  // exactly the air's pressure, not the solver's approximation of it
+      ++report.atmospheric;
     }
   }
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -90,6 +90,21 @@ inline constexpr NameTable<PpeKrylov, 2> kPpeKrylovs{
   return choose_by_name("PPE Krylov method", name, kPpeKrylovs);
 }
 
+/// What to do with a group of unknowns that touches no Dirichlet value (a
+/// blob of water cut off from the free surface whose particles all passed
+/// the surface criterion as interior, e.g. a few particles on a wall after a
+/// splash): its pressure is undetermined. "fail", the default: stop the run
+/// with a message naming a particle of the group (PpeError). "atmospheric":
+/// the group is in air, so its pressure is the air's, P = 0 (its rows become
+/// identity rows), and the run goes on; PpeReport counts the particles.
+/// The paper does not meet the case (errata E-21).
+enum class UnanchoredGroups { Fail, Atmospheric };
+inline constexpr NameTable<UnanchoredGroups, 2> kUnanchoredGroups{
+    {{"fail", UnanchoredGroups::Fail}, {"atmospheric", UnanchoredGroups::Atmospheric}}};
+[[nodiscard]] inline UnanchoredGroups unanchored_groups_from_name(std::string_view name) {
+  return choose_by_name("PPE unanchored groups", name, kUnanchoredGroups);
+}
+
 struct PpeParameters {
   PressureLaplacian laplacian = PressureLaplacian::ShaoLo2003;
   PpePreconditioner preconditioner = PpePreconditioner::Multigrid;
@@ -110,6 +125,7 @@ struct PpeParameters {
   int amg_rebuild_steps = 10;
   /// Where P = 0 is imposed (free_surface_pressure.hpp, errata E-13).
   FreeSurfacePressure free_surface_pressure = FreeSurfacePressure::DirichletOnParticles;
+  UnanchoredGroups unanchored_groups = UnanchoredGroups::Fail;
 };
 
 /// A PPE that could not be solved: singular, or not converged.
@@ -122,6 +138,9 @@ struct PpeReport {
   std::size_t unknowns = 0;
   int iterations = 0;
   Real residual = 0;  ///< true relative residual |b - A P| / |b| reached
+  /// Unknowns of groups without a Dirichlet anchor set to P = 0
+  /// (unanchored_groups = atmospheric; 0 otherwise).
+  std::size_t atmospheric = 0;
 };
 
 class PressurePoissonSolver {
@@ -130,7 +149,8 @@ class PressurePoissonSolver {
 
   /// Build the matrix of the current state (s.free_surface and s.rho set);
   /// `dx` is the lattice spacing (the full support of `air_ghost`).
-  /// Throws PpeError if a group of unknowns has no Dirichlet anchor.
+  /// A group of unknowns with no Dirichlet anchor: PpeError, or with
+  /// params.unanchored_groups = atmospheric its rows become P = 0.
   void assemble(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
                 Real eta, const BoundaryMap& map, const PpeParameters& params, Real dx);
 
@@ -164,13 +184,14 @@ class PressurePoissonSolver {
   template <class Form>
   void fill_rows(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
                  Real eta, const BoundaryMap& map, FreeSurfacePressure surface, Real dx);
-  void check_anchors(const ParticleSet& s) const;
+  void check_anchors(const ParticleSet& s, UnanchoredGroups policy);
   KrylovReport solve_multigrid(const PpeParameters& params);
 
   Matrix A_;
   std::vector<int> unknown_of_;     // particle -> row, or -1
   std::vector<Index> particle_of_;  // row -> particle
   std::vector<char> anchored_;      // row touches a Dirichlet value
+  std::vector<char> atmospheric_;   // row of an unanchored group set to P = 0 (or empty)
   // Scratch reused between steps.
   std::vector<int> slot_offset_, row_count_;
   mutable std::vector<int> check_queue_;  // check_anchors' search
