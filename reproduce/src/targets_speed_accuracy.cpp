@@ -2,7 +2,8 @@
 # Speed against accuracy: the gate against the physical flow
 
 Not an artefact of the paper: what each configuration costs and how far its
-free surface is from the flow the paper describes, against dx.
+free surface is from the flow the paper describes, against dx and against
+the time step.
 
 The reference is the VOF solution of the *physical* geometry
 (verification/vof/reference/gate_physical_*: `vof_case --geometry
@@ -13,19 +14,53 @@ its lattice's geometric error (at dx = 3.5 mm the tank 4 mm longer, the
 water 2.2 mm higher at t = 0), which must vanish as dx -> 0; the fitted order of
 convergence says whether it does.
 
-Points (reproduce/sweeps/accuracy_gate.json): five ISPH configurations (the
-paper's projection 1 and 2, projection 1 with Eq. (28), projection 1 with
-the PPE solved to 1e-3 instead of 1e-6, and the E-13 configuration) at
-dx = 3.5, 2.5, 1.75, 1.25 mm, the step at the paper's Courant number (C =
-0.41, dt proportional to dx); and the weakly compressible baseline
-(paper/chapters/wcsph.md) at 3.5 and 2.5 mm only (its step is the acoustic
-one, 16 times smaller; the finer spacings on demand). Each point runs alone on one OpenMP thread,
-so its wall time is its cost; the machine and load are written beside
-the numbers. Error: the RMS difference of the surface profiles (the
-measure of Table 2, profile_rms_difference) at 0.04, 0.10 and 0.14 s, and
-their mean. OUT/speed_accuracy/points.csv (one row a point),
-orders.csv (the fit per configuration), vof_mesh.csv.
-Quick mode (--quick): dx = 3.5 and 2.5 mm, to 0.04 s.
+1. *Against dx* (reproduce/sweeps/accuracy_gate.json): eight ISPH
+   configurations (the paper's projection 1 and 2, projection 1 with Eq.
+   (28), projection 1 with the PPE solved to 1e-3, the E-13 configuration,
+   and three that change projection 1's free surface alone: the
+   position-divergence criterion, P = 0 on air ghosts, and on ghosts
+   extrapolated half a spacing out) at dx = 3.5, 2.5, 1.75, 1.25 mm, the
+   step at the paper's Courant number (C = 0.41, dt proportional to dx);
+   and the weakly compressible baseline (paper/chapters/wcsph.md). In make
+   reproduce the baseline runs at 3.5 and 2.5 mm only (its step is the
+   acoustic one, 16 times smaller) and the three free-surface
+   configurations at 3.5, 2.5 and 1.75 mm; `isph sweep` runs the rest.
+   OUT/speed_accuracy/points.csv (one row a point), orders.csv (the fit per
+   configuration), vof_mesh.csv.
+2. *Against the time step* (accuracy_gate_dt_3.5mm.json,
+   accuracy_gate_dt_2.5mm.json): both projections as the paper has them at
+   ten steps dt = 0.02 s / n, C = U dt / h = 0.1 ... 2 (U = sqrt(2 g H),
+   h = 1.2 dx: numerics.courant's definition), steps that divide the
+   output times so that every surface is compared at its time (a run
+   writes its outputs at the step nearest them); dt = 1 ms, C = 0.408, is
+   the paper's at 3.5 mm. Projection 1 at 3.5 and 2.5 mm and projection 2
+   at 3.5 mm here (projection 2 at 2.5 mm on demand). The failure detectors
+   only record, as in 1: a point fails when its run cannot go on (run.json's
+   failure), and is shown as failed, its surface not compared. A point is
+   *acceptable* when it reaches 0.14 s with a mean RMS within X = 10 % of
+   the best of its line (method and dx); the largest acceptable C is the
+   last acceptable one scanning upward from the best point, before the
+   first that is not. The claim of issue 12, that the paper's step is near
+   the cheapest stable one at 3.5 mm, is a bound on that step over 1 ms
+   (manifest.json gives X and the bound, and why). Beside the error against
+   the VOF: the step's own error, each surface against its line's smallest
+   step (same lattice, so the geometric error cancels), and the upstream
+   level against the VOF's at the last time. OUT/speed_accuracy/courant.csv
+   and courant_lines.gp (the lines' names, for the figure).
+3. *The orifice* of Fig. 10 (accuracy_orifice.json): projection 1 at the
+   four spacings, C = 0.41, its surface at 0.14 s against the 1.25 mm VOF
+   of the orifice. That reference is of the 3.5 mm lattice's geometry
+   (errata E-18), not the physical one, so its fitted order is not an order
+   of convergence to the physical flow (the report says so).
+   OUT/speed_accuracy/orifice.csv.
+
+Each point runs alone on one OpenMP thread, so its wall time is its cost;
+the machine and load are written beside the numbers. Error: the RMS
+difference of the surface profiles (the measure of Table 2,
+profile_rms_difference) at 0.04, 0.10 and 0.14 s, and their mean.
+Quick mode (--quick): 1 at dx = 3.5 and 2.5 mm to 0.04 s; 2 at C = 0.2,
+0.41, 0.82, 1.63 to 0.04 s; 3 at 3.5 and 2.5 mm (to 0.14 s: the only time
+of the orifice's reference).
 */
 #include <omp.h>
 
@@ -33,6 +68,7 @@ Quick mode (--quick): dx = 3.5 and 2.5 mm, to 0.04 s.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -62,13 +98,373 @@ double fitted_order(const std::vector<std::pair<double, double>>& dx_error) {
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// A point is acceptable within 10 % of the best RMS of its line (manifest.json, courant_*: set before the sweep ran).
+constexpr double kAcceptable = 0.10;
+constexpr double kPaperCourant = 0.41;  // dt = 1 ms at dx = 3.5 mm (accuracy_gate.json; 1.004 ms)
+// The step sweep's point of the paper's Courant number: dt = 1 ms exactly at
+// 3.5 mm, C = 0.408 (accuracy_gate_dt_*.json: its steps divide the outputs).
+bool at_paper_courant(double c) { return std::abs(c / kPaperCourant - 1) < 0.01; }
+
 struct Point {
-  std::string method, dx_label;
-  double dx = 0, wall = 0, us = 0, particles = 0, steps = 0;
+  std::string method, dx_label, status, failure;
+  double dx = 0, wall = 0, us = 0, particles = 0, steps = 0, reached = 0;
+  fs::path dir;  // the run's folder
+  // The step sweep only: C = U dt / h; the mean RMS of the surface against
+  // its line's smallest step [m], over the whole profile, the tank (x below
+  // the gate's upstream face) and the jet (past its downstream face); the
+  // upstream level minus the VOF's at the last time [m].
+  double courant = NAN, step_error = NAN, step_error_tank = NAN, step_error_jet = NAN, level_offset = NAN;
   std::vector<double> rms;  // per compared time [m]
   double mean_rms = NAN;
   bool completed = false;
 };
+
+// The surface of a run at its k-th compared time (surface_000k.csv).
+fs::path surface_of(const Point& p, std::size_t k) {
+  char b[48];  // room for any size_t: no truncation warning
+  std::snprintf(b, sizeof b, "surface_%04zu.csv", k + 1);
+  return p.dir / b;
+}
+
+// The columns of a profile with x0 <= x <= x1.
+SurfaceProfile columns(const SurfaceProfile& s, double x0, double x1) {
+  SurfaceProfile out;
+  for (std::size_t k = 0; k < s.x.size(); ++k) {
+    if (s.x[k] < x0 || s.x[k] > x1) continue;
+    out.x.push_back(s.x[k]);
+    out.y.push_back(s.y[k]);
+  }
+  return out;
+}
+
+// One point of a sweep summary (sweep.json): its cost, its status and, if it
+// completed, the RMS of its surface at each time against `reference(t)`.
+Point measure(const nlohmann::json& e, const fs::path& sweep_dir, const std::vector<double>& times,
+              const std::function<fs::path(double)>& reference) {
+  Point p;
+  p.method = e["labels"].value("method", std::string());
+  p.dx = e["values"].contains("dx") ? e["values"]["dx"].get<double>()
+                                    : e["dx"].get<double>();  // the axis's, or the scene's
+  p.dx_label = e["labels"].contains("dx") ? e["labels"]["dx"].get<std::string>() : fixed(1000 * p.dx, 1) + " mm";
+  p.status = e["status"];
+  p.failure = e["failure"].is_string() ? e["failure"].get<std::string>() : "";
+  p.completed = p.status == "completed";
+  p.dir = sweep_dir / e["dir"].get<std::string>();
+  p.wall = e["wall_time_s"];
+  p.reached = e["simulated_time_s"];
+  p.particles = e["particles"].get<double>();
+  p.steps = e["steps"].get<double>();
+  p.us = p.particles > 0 && p.steps > 0 ? 1e6 * p.wall / (p.particles * p.steps) : NAN;
+  double sum = 0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const fs::path run = surface_of(p, i);
+    const double rms =
+        p.completed && fs::exists(run)
+            ? profile_rms_difference(read_surface_csv(run.string()), read_surface_csv(reference(times[i]).string()))
+            : NAN;
+    p.rms.push_back(rms);
+    sum += rms;
+  }
+  p.mean_rms = sum / static_cast<double>(times.size());
+  return p;
+}
+
+// Run a sweep's points one at a time on one thread (each wall time a cost).
+nlohmann::json run_alone(const SweepSpec& spec, const fs::path& out) {
+  std::printf("  sweep %s.json: %zu points, one at a time on one thread\n", spec.name.c_str(), spec.points.size());
+  std::fflush(stdout);
+  SweepOptions options;
+  options.jobs = 1;
+  options.progress = true;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  nlohmann::json sweep = run_sweep(spec, out / "sweeps" / spec.name, options);
+  omp_set_num_threads(threads);
+  return sweep;
+}
+
+std::string outcome(const Point& p) {
+  if (p.completed) return std::isfinite(p.mean_rms) ? fixed(1000 * p.mean_rms, 2) + " mm" : std::string("no surface");
+  return p.status + (p.failure.empty() ? std::string() : ": " + p.failure + " at " + fixed(p.reached, 3) + " s");
+}
+
+// One line of the step sweep (a method at one dx), C ascending: its best
+// point, the largest acceptable C (from the best point upward, the last
+// acceptable one before the first that is not) and the largest C below
+// the first failure (from the smallest upward).
+struct StepLine {
+  std::string method, dx_label;
+  std::vector<Point*> points;  // C ascending
+  const Point* best = nullptr;
+  const Point* largest_ok = nullptr;
+  const Point* largest_completed = nullptr;
+  const Point* first_failed = nullptr;
+  const Point* at_paper = nullptr;
+};
+StepLine step_line(std::vector<Point*> pts) {
+  StepLine l;
+  std::sort(pts.begin(), pts.end(), [](const Point* a, const Point* b) { return a->courant < b->courant; });
+  l.points = pts;
+  if (pts.empty()) return l;
+  l.method = pts.front()->method;
+  l.dx_label = pts.front()->dx_label;
+  std::size_t b = pts.size();
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (pts[k]->completed && std::isfinite(pts[k]->mean_rms) &&
+        (b == pts.size() || pts[k]->mean_rms < pts[b]->mean_rms))
+      b = k;
+    if (at_paper_courant(pts[k]->courant)) l.at_paper = pts[k];
+  }
+  for (const Point* p : pts) {
+    if (!p->completed) {
+      l.first_failed = p;
+      break;
+    }
+    l.largest_completed = p;
+  }
+  if (b == pts.size()) return l;
+  l.best = pts[b];
+  for (std::size_t k = b; k < pts.size(); ++k) {
+    const Point* p = pts[k];
+    if (!p->completed || !(p->mean_rms <= (1 + kAcceptable) * l.best->mean_rms)) break;
+    l.largest_ok = p;
+  }
+  return l;
+}
+
+// 2. The time step: both projections against C (accuracy_gate_dt_*.json,
+// one file a spacing: their steps divide the output times).
+std::vector<Point> step_chart(Context& ctx, const fs::path& dir, const std::string& ref_name,
+                              const std::vector<double>& times, std::vector<SweepPoint>& swept) {
+  const fs::path sweeps = ctx.scenes.parent_path() / "sweeps";
+  std::vector<std::string> extra = {"numerics.end_time=" + fixed(times.back(), 2)};
+  if (ctx.quick) extra.push_back("numerics.output_times=[0,0.04]");
+  std::vector<Point> points;
+  std::vector<std::string> loads;
+  for (const char* file : {"accuracy_gate_dt_3.5mm.json", "accuracy_gate_dt_2.5mm.json"}) {
+    SweepSpec spec = load_sweep(sweeps / file, extra);
+    const bool finer = std::string(file) == "accuracy_gate_dt_2.5mm.json";
+    {
+      // Here: both projections at 3.5 mm, projection 1 at 2.5 mm (the rest
+      // on demand); quick: the same lines at C = 0.2, 0.41, 0.82, 1.63.
+      std::vector<SweepPoint> kept;
+      for (const SweepPoint& p : spec.points) {
+        const std::size_t c = p.position[1];
+        const bool on_grid = !ctx.quick || c == 1 || c == 3 || c == 5 || c == 8;
+        if ((!finer || p.position[0] == 0) && on_grid) kept.push_back(p);
+      }
+      spec.points = kept;
+    }
+    const nlohmann::json sweep = run_alone(spec, ctx.out);
+    loads.push_back(spec.name + ": " + sweep_load_range(sweep));
+    const fs::path sweep_dir = ctx.out / "sweeps" / spec.name;
+    for (std::size_t k = 0; k < spec.points.size(); ++k) {
+      const nlohmann::json& e = sweep["points"][k];
+      Point p = measure(e, sweep_dir, times, [&](double t) { return vof_reference_surface(ctx.vof, ref_name, t); });
+      // C = U dt / h, numerics.courant's definition, from the point's scene.
+      const Scene sc = load_scene(spec.scene.string(), spec.points[k].overrides);
+      const double u = std::sqrt(2 * std::abs(sc.number("physics.gravity")) * sc.number("geometry.depth"));
+      p.courant = sc.number("numerics.dt") * u / (sc.number("numerics.h_over_dx") * p.dx);
+      points.push_back(std::move(p));
+      swept.push_back(spec.points[k]);
+    }
+  }
+  std::string load_text;
+  for (const std::string& l : loads) load_text += (load_text.empty() ? "" : "; ") + l;
+  // The lines, in the order of the sweep (method, then dx).
+  std::vector<StepLine> lines;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const Point& p : points) {
+    if (std::find(order.begin(), order.end(), std::make_pair(p.method, p.dx_label)) == order.end()) {
+      order.emplace_back(p.method, p.dx_label);
+    }
+  }
+  for (const auto& [m, d] : order) {
+    std::vector<Point*> pts;
+    for (Point& p : points) {
+      if (p.method == m && p.dx_label == d) pts.push_back(&p);
+    }
+    lines.push_back(step_line(pts));
+  }
+
+  // The step's own error: each completed point against its line's smallest
+  // step (same dx, so the lattice's geometric error cancels), and the
+  // upstream level against the VOF's at the last time (the geometry's
+  // excess water, and how fast the tank drains).
+  const Scene gate = load_scene((ctx.scenes / "gate.json").string(), {});
+  const double tank_length = gate.number("geometry.tank_length");
+  const double jet_from = tank_length + gate.number("gate.thickness");
+  const SurfaceProfile vof_last = read_surface_csv(vof_reference_surface(ctx.vof, ref_name, times.back()).string());
+  for (StepLine& line : lines) {
+    const Point* smallest = line.points.empty() || !line.points.front()->completed ? nullptr : line.points.front();
+    for (Point* p : line.points) {
+      if (!p->completed) continue;
+      const SurfaceProfile last = read_surface_csv(surface_of(*p, times.size() - 1).string());
+      p->level_offset = upstream_level(last, tank_length) - upstream_level(vof_last, tank_length);
+      if (smallest == nullptr) continue;
+      double sum = 0, tank = 0, jet = 0;
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        const SurfaceProfile a = read_surface_csv(surface_of(*p, i).string());
+        const SurfaceProfile b = read_surface_csv(surface_of(*smallest, i).string());
+        sum += profile_rms_difference(a, b);
+        tank += profile_rms_difference(columns(a, 0, tank_length), columns(b, 0, tank_length));
+        jet += profile_rms_difference(columns(a, jet_from, HUGE_VAL), columns(b, jet_from, HUGE_VAL));
+      }
+      const auto n = static_cast<double>(times.size());
+      p->step_error = sum / n;
+      p->step_error_tank = tank / n;
+      p->step_error_jet = jet / n;
+    }
+  }
+
+  // courant.csv: one row a point; failed points get plot_y on the top edge.
+  double top = 0;
+  for (const Point& p : points) {
+    if (std::isfinite(p.mean_rms)) top = std::max(top, p.mean_rms);
+  }
+  std::ostringstream o;
+  o << "# 1 OpenMP thread, one point at a time; " << ctx.machine << "\n# surface RMS against " << ref_name
+    << "; acceptable: completed and within " << fixed(100 * kAcceptable, 0) << " % of the line's best; the load: "
+    << load_text << "\n";
+  o << "line,method,dx,C,completed,reached_s,steps,mean_dt,wall_s,us_per_particle_step";
+  for (const double t : times) o << ",rms_" << fixed(t, 2);
+  o << ",rms_mean,best,acceptable,plot_y,step_error,step_error_tank,step_error_jet,level_offset,failure\n";
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    const StepLine& line = lines[l];
+    for (const Point* p : line.points) {
+      const bool ok = line.best != nullptr && p->completed && p->mean_rms <= (1 + kAcceptable) * line.best->mean_rms;
+      const std::size_t m = p->method == "projection 2, paper" ? 1 : 0;
+      o << l << ',' << m << ',' << p->dx << ',' << p->courant << ',' << (p->completed ? 1 : 0) << ',' << p->reached
+        << ',' << p->steps << ',' << (p->steps > 0 ? p->reached / p->steps : NAN) << ',' << p->wall << ',' << p->us;
+      for (const double r : p->rms) o << ',' << r;
+      o << ',' << p->mean_rms << ',' << (line.best ? line.best->mean_rms : NAN) << ',' << (ok ? 1 : 0) << ','
+        << (p->completed ? p->mean_rms : 1.3 * top) << ',' << p->step_error << ',' << p->step_error_tank << ','
+        << p->step_error_jet << ',' << p->level_offset << ','
+        << (p->failure.empty() ? "-" : p->failure) << '\n';
+    }
+  }
+  write_atomically(dir / "courant.csv", o.str());
+  {
+    // The lines' names for the figure (plots/speed_accuracy.gp).
+    std::ostringstream g;
+    g << "n_lines = " << lines.size() << "\narray line_names[" << std::max<std::size_t>(lines.size(), 1) << "] = [";
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      g << (l ? ", " : "") << '"' << lines[l].method << ", " << lines[l].dx_label << '"';
+    }
+    g << "]\n";
+    write_atomically(dir / "courant_lines.gp", g.str());
+  }
+
+  // The comparisons and the remark.
+  const auto value = [](const Point* p) { return p != nullptr ? p->courant : NAN; };
+  std::ostringstream r;
+  r << "The time step (accuracy_gate_dt_3.5mm.json, accuracy_gate_dt_2.5mm.json: dt = 0.02 s / n, so that the outputs "
+       "fall on steps; 1 OpenMP thread, one point at a time; "
+    << ctx.machine << "; " << load_text << "): mean surface RMS against " << ref_name << " over t =";
+  for (const double t : times) r << ' ' << t;
+  r << " s at C = U dt / h (U = sqrt(2 g H), h = 1.2 dx; the paper's dt = 1 ms at 3.5 mm is C = 0.408), the wall "
+       "time in brackets, in square brackets the step's own error (the mean RMS of the surface against the line's "
+       "smallest step, same dx, in mm: the whole profile / the tank, x <= "
+    << tank_length << " m / the jet, x >= " << jet_from
+    << " m), the detectors recording only (a point fails when its run cannot go on). Acceptable: completed, and "
+       "within "
+    << fixed(100 * kAcceptable, 0) << " % of the line's best. ";
+  for (const StepLine& line : lines) {
+    r << line.method << " at " << line.dx_label << ":";
+    for (const Point* p : line.points) {
+      r << " C " << fixed(p->courant, 3) << ' ' << outcome(*p) << " (" << fixed(p->wall, 2) << " s)";
+      if (p->completed && p != line.points.front()) {
+        r << " [" << fixed(1000 * p->step_error, 2) << " / " << fixed(1000 * p->step_error_tank, 2) << " / "
+          << fixed(1000 * p->step_error_jet, 2) << "]";
+      }
+      r << ',';
+    }
+    r.seekp(-1, std::ios::cur);
+    r << "; upstream level minus the VOF's at " << times.back() << " s:";
+    for (const Point* p : line.points) {
+      if (p->completed)
+        r << " C " << fixed(p->courant, 3) << ' ' << (p->level_offset >= 0 ? "+" : "")
+          << fixed(1000 * p->level_offset, 2) << " mm,";
+    }
+    r.seekp(-1, std::ios::cur);
+    r << "; best C " << (line.best ? fixed(line.best->courant, 3) : std::string("-")) << ", largest acceptable "
+      << (line.largest_ok ? fixed(line.largest_ok->courant, 3) : std::string("none")) << ", first failed "
+      << (line.first_failed ? fixed(line.first_failed->courant, 3) + " (" + line.first_failed->failure + ")"
+                            : std::string("none of the grid"))
+      << ". ";
+    const bool p1 = line.method == "projection 1, paper", p2 = line.method == "projection 2, paper";
+    if (p1 && line.dx_label == "3.5 mm") {
+      ctx.book->record("speed_accuracy", "courant_p1_largest_ok_3.5mm", value(line.largest_ok));
+      ctx.book->record("speed_accuracy", "courant_p1_largest_ok_over_paper_3.5mm",
+                       line.at_paper ? value(line.largest_ok) / line.at_paper->courant : NAN);
+      ctx.book->record("speed_accuracy", "courant_p1_largest_completed_3.5mm", value(line.largest_completed));
+      const double paper_rms = line.at_paper ? line.at_paper->mean_rms : NAN;
+      ctx.book->record("speed_accuracy", "courant_p1_paper_over_best_rms_3.5mm",
+                       line.best ? paper_rms / line.best->mean_rms : NAN);
+      ctx.book->record("speed_accuracy", "courant_p1_step_error_paper_3.5mm_mm",
+                       line.at_paper ? 1000 * line.at_paper->step_error : NAN);
+      ctx.book->record("speed_accuracy", "courant_p1_step_error_tank_paper_3.5mm_mm",
+                       line.at_paper ? 1000 * line.at_paper->step_error_tank : NAN);
+      ctx.book->record("speed_accuracy", "courant_p1_wall_paper_over_largest_ok_3.5mm",
+                       line.at_paper && line.largest_ok ? line.at_paper->wall / line.largest_ok->wall : NAN);
+    } else if (p1 && line.dx_label == "2.5 mm") {
+      ctx.book->record("speed_accuracy", "courant_p1_largest_ok_2.5mm", value(line.largest_ok));
+      ctx.book->record("speed_accuracy", "courant_p1_largest_completed_2.5mm", value(line.largest_completed));
+    } else if (p2 && line.dx_label == "3.5 mm") {
+      ctx.book->record("speed_accuracy", "courant_p2_largest_ok_3.5mm", value(line.largest_ok));
+      ctx.book->record("speed_accuracy", "courant_p2_largest_completed_3.5mm", value(line.largest_completed));
+    }
+  }
+  ctx.book->remark("speed_accuracy", r.str());
+  return points;
+}
+
+// 3. The orifice of Fig. 10 against its VOF (accuracy_orifice.json).
+void orifice_chart(Context& ctx, const fs::path& dir) {
+  const fs::path sweeps = ctx.scenes.parent_path() / "sweeps";
+  const std::string ref = "orifice_1.25mm";
+  const std::vector<double> times = {0.14};
+  SweepSpec spec = load_sweep(sweeps / "accuracy_orifice.json");
+  if (ctx.quick) {
+    std::vector<SweepPoint> kept;
+    for (const SweepPoint& p : spec.points) {
+      if (p.position[0] <= 1) kept.push_back(p);
+    }
+    spec.points = kept;
+  }
+  const nlohmann::json sweep = run_alone(spec, ctx.out);
+  const fs::path sweep_dir = ctx.out / "sweeps" / spec.name;
+  std::vector<Point> points;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::pair<double, double>> fit;
+  for (std::size_t k = 0; k < spec.points.size(); ++k) {
+    Point p =
+        measure(sweep["points"][k], sweep_dir, times, [&](double t) { return vof_reference_surface(ctx.vof, ref, t); });
+    rows.push_back({p.dx, p.particles, p.steps, p.wall, p.us, p.completed ? 1.0 : 0.0, p.mean_rms});
+    fit.emplace_back(p.dx, p.mean_rms);
+    points.push_back(std::move(p));
+  }
+  const std::string setting = "1 OpenMP thread, one point at a time; " + ctx.machine + "; " + sweep_load_range(sweep);
+  write_csv(dir / "orifice.csv", "orifice (Fig. 10), projection 1, C = 0.41: surface RMS at 0.14 s against " + ref +
+                                     " (VOF of the 3.5 mm lattice geometry, errata E-18); " + setting,
+            {"dx", "particles", "steps", "wall_s", "us_per_particle_step", "completed", "rms_0.14"}, rows);
+  const double order = fitted_order(fit);
+  ctx.book->record("speed_accuracy", "orifice_p1_rms_3.5mm_mm", points.empty() ? NAN : 1000 * points.front().mean_rms);
+  ctx.book->record("speed_accuracy", "orifice_p1_rms_finest_mm", points.empty() ? NAN : 1000 * points.back().mean_rms);
+  ctx.book->record("speed_accuracy", "orifice_p1_order", order);
+  std::ostringstream r;
+  r << "The orifice (Fig. 10; accuracy_orifice.json, projection 1 as the paper has it, C = 0.41; " << setting
+    << "): surface RMS at 0.14 s against " << ref << ":";
+  for (const Point& p : points) r << ' ' << p.dx_label << ' ' << outcome(p) << " (" << fixed(p.wall, 2) << " s),";
+  r.seekp(-1, std::ios::cur);
+  r << "; fitted order p = " << fixed(order, 2) << " over " << points.size() << " spacings. A limitation: " << ref
+    << " is not of the physical geometry but of the lattice of dx = 3.5 mm (`fill surface`, errata E-18: the "
+       "orifice's edges at 0.056 and 0.1015 m instead of 0.055 and 0.100 m, the tank 4 mm longer, the water 2.2 mm "
+       "higher at t = 0), so at 3.5 mm the run and the reference share their geometry and at finer dx they do not: "
+       "the error cannot vanish against it, and the order is not one of convergence to the flow the paper "
+       "describes (a VOF of the physical orifice, vof_case --geometry physical, is not committed).";
+  ctx.book->remark("speed_accuracy", r.str());
+}
 
 void speed_accuracy(Context& ctx) {
   const fs::path dir = ctx.target_dir("speed_accuracy");
@@ -97,7 +493,8 @@ void speed_accuracy(Context& ctx) {
       if (cell == 0.0025) ctx.book->record("speed_accuracy", "vof_2.5mm_rms_mm", 1000 * rms);
     }
     write_csv(dir / "vof_mesh.csv", "VOF meshes against " + ref_name + " at t = 0.14 s", {"cell", "rms"}, rows);
-    vof_remark << (conv.size() >= 2 ? " observed order " + fixed(fitted_order(conv), 2) : std::string(" (one mesh only)"))
+    vof_remark << (conv.size() >= 2 ? " observed order " + fixed(fitted_order(conv), 2)
+                                    : std::string(" (one mesh only)"))
                << ".";
   }
 
@@ -105,55 +502,31 @@ void speed_accuracy(Context& ctx) {
   std::vector<std::string> extra = {"numerics.end_time=" + fixed(end, 2)};
   if (ctx.quick) extra.push_back("numerics.output_times=[0,0.04]");
   SweepSpec spec = load_sweep(sweeps / "accuracy_gate.json", extra);
+  // The configurations that change projection 1's free surface alone.
+  const std::vector<std::string> surface_labels = {"projection 1, position divergence", "projection 1, air ghosts",
+                                                   "projection 1, extrapolated ghosts"};
   {
     // Quick: the two coarser spacings only. Full: the weakly compressible
-    // configuration too at those two only: at 1.75 and 1.25 mm its acoustic
-    // step makes it 1-3 minutes a point, beyond make reproduce's budget
-    // (`isph sweep reproduce/sweeps/accuracy_gate.json` runs them on demand).
+    // configuration at those two only (at 1.75 and 1.25 mm its acoustic
+    // step makes it 1-3 minutes a point), the free-surface configurations
+    // to 1.75 mm (15-20 s a point at 1.25 mm): beyond make reproduce's
+    // budget (`isph sweep reproduce/sweeps/accuracy_gate.json` runs them on demand).
     std::vector<SweepPoint> kept;
     for (const SweepPoint& p : spec.points) {
-      const bool wcsph = std::find(p.overrides.begin(), p.overrides.end(), "method.scheme=weakly_compressible") !=
-                         p.overrides.end();
-      if (p.position[1] <= 1 || (!ctx.quick && !wcsph)) kept.push_back(p);
+      const std::string& label = spec.axes[0].points[p.position[0]].label;
+      const bool surface = std::find(surface_labels.begin(), surface_labels.end(), label) != surface_labels.end();
+      const std::size_t finest = ctx.quick || label == "WCSPH" ? 1 : surface ? 2 : 3;
+      if (p.position[1] <= finest) kept.push_back(p);
     }
     spec.points = kept;
   }
-  std::printf("  sweep accuracy_gate.json: %zu points, one at a time on one thread\n", spec.points.size());
-  std::fflush(stdout);
-  SweepOptions options;
-  options.jobs = 1;
-  options.progress = true;
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const nlohmann::json sweep = run_sweep(spec, ctx.out / "sweeps" / spec.name, options);
-  omp_set_num_threads(threads);
+  const nlohmann::json sweep = run_alone(spec, ctx.out);
 
   std::vector<Point> points;
   std::vector<std::vector<double>> rows;
   for (std::size_t k = 0; k < spec.points.size(); ++k) {
-    const nlohmann::json& e = sweep["points"][k];
-    Point p;
-    p.method = e["labels"]["method"];
-    p.dx_label = e["labels"]["dx"];
-    p.dx = e["values"]["dx"];
-    p.completed = e["status"] == "completed";
-    p.wall = e["wall_time_s"];
-    p.particles = e["particles"].get<double>();
-    p.steps = e["steps"].get<double>();
-    p.us = p.particles > 0 && p.steps > 0 ? 1e6 * p.wall / (p.particles * p.steps) : NAN;
-    double sum = 0;
-    for (std::size_t i = 0; i < times.size(); ++i) {
-      char b[48];  // room for any size_t: no truncation warning
-      std::snprintf(b, sizeof b, "surface_%04zu.csv", i + 1);
-      const fs::path run = ctx.out / "sweeps" / spec.name / e["dir"].get<std::string>() / b;
-      const double rms = p.completed && fs::exists(run)
-                             ? profile_rms_difference(read_surface_csv(run.string()),
-                                                      read_surface_csv(ref_file(ref_name, times[i]).string()))
-                             : NAN;
-      p.rms.push_back(rms);
-      sum += rms;
-    }
-    p.mean_rms = sum / static_cast<double>(times.size());
+    Point p = measure(sweep["points"][k], ctx.out / "sweeps" / spec.name, times,
+                      [&](double t) { return ref_file(ref_name, t); });
     std::vector<double> row = {static_cast<double>(spec.points[k].position[0]), p.dx, p.particles, p.steps, p.wall,
                                p.us};
     for (const double r : p.rms) row.push_back(r);
@@ -170,7 +543,8 @@ void speed_accuracy(Context& ctx) {
 
   // The order of convergence of each configuration, and the Pareto front.
   const std::vector<std::string> methods = sweep["axes"][0]["labels"];
-  const std::vector<std::string> ids = {"p1_paper", "p2_paper", "p1_lee2008", "p1_tol1e-3", "p1_e13", "wcsph"};
+  const std::vector<std::string> ids = {"p1_paper", "p2_paper", "p1_lee2008", "p1_tol1e-3", "p1_e13",
+                                        "wcsph",    "p1_posdiv", "p1_airghost", "p1_ghostx"};
   std::vector<std::vector<double>> order_rows;
   std::ostringstream remark;
   remark << vof_remark.str() << " ISPH (" << setting.str() << "), mean surface RMS over t =";
@@ -184,8 +558,9 @@ void speed_accuracy(Context& ctx) {
     for (const Point& p : points) {
       if (p.method != methods[m]) continue;
       fit.emplace_back(p.dx, p.mean_rms);
-      remark << ' ' << p.dx_label << ' ' << (std::isfinite(p.mean_rms) ? fixed(1000 * p.mean_rms, 2) + " mm" : "failed")
-             << " (" << fixed(p.wall, 2) << " s)";
+      remark << ' ' << p.dx_label << ' '
+             << (std::isfinite(p.mean_rms) ? fixed(1000 * p.mean_rms, 2) + " mm" : outcome(p)) << " ("
+             << fixed(p.wall, 2) << " s)";
     }
     const double order = fitted_order(fit);
     order_rows.push_back({static_cast<double>(m), order});
@@ -194,6 +569,10 @@ void speed_accuracy(Context& ctx) {
       ctx.book->record("speed_accuracy", ids[m] + "_order", order);
       const Point* paper_dx = at[methods[m]]["3.5 mm"];
       ctx.book->record("speed_accuracy", ids[m] + "_rms_3.5mm_mm", paper_dx ? 1000 * paper_dx->mean_rms : NAN);
+      if (std::find(surface_labels.begin(), surface_labels.end(), methods[m]) != surface_labels.end()) {
+        const Point* next_dx = at[methods[m]]["2.5 mm"];
+        ctx.book->record("speed_accuracy", ids[m] + "_rms_2.5mm_mm", next_dx ? 1000 * next_dx->mean_rms : NAN);
+      }
     }
   }
   write_csv(dir / "orders.csv", "fitted order of the mean surface RMS against dx, per configuration",
@@ -204,15 +583,16 @@ void speed_accuracy(Context& ctx) {
     bool dominated = false;
     for (const Point& q : points) {
       if (&q == &p || !std::isfinite(q.mean_rms)) continue;
-      if (q.wall <= p.wall && q.mean_rms <= p.mean_rms && (q.wall < p.wall || q.mean_rms < p.mean_rms)) dominated = true;
+      if (q.wall <= p.wall && q.mean_rms <= p.mean_rms && (q.wall < p.wall || q.mean_rms < p.mean_rms))
+        dominated = true;
     }
     if (!dominated) front.push_back(&p);
   }
   std::sort(front.begin(), front.end(), [](const Point* a, const Point* b) { return a->wall < b->wall; });
   remark << "Pareto front (cheapest first):";
   for (const Point* p : front) {
-    remark << " " << p->method << " at " << p->dx_label << " (" << fixed(p->wall, 2) << " s, " << fixed(1000 * p->mean_rms, 2)
-           << " mm);";
+    remark << " " << p->method << " at " << p->dx_label << " (" << fixed(p->wall, 2) << " s, "
+           << fixed(1000 * p->mean_rms, 2) << " mm);";
   }
   // The claims: the two projections alike; Eq. (27) against Eq. (28).
   const auto ratio = [&](const std::string& a, const std::string& b) {
@@ -226,8 +606,13 @@ void speed_accuracy(Context& ctx) {
   }
   ctx.book->remark("speed_accuracy", remark.str());
 
-  // The chart `isph plan` reads (src/scene/plan.hpp): every point with the
-  // overrides that make it from the scene, its cost and its error.
+  std::vector<SweepPoint> step_points;
+  const std::vector<Point> steps = step_chart(ctx, dir, ref_name, times, step_points);
+  orifice_chart(ctx, dir);
+
+  // The chart `isph plan` reads (src/scene/plan.hpp): every point of the
+  // gate with the overrides that make it from the scene, its cost and its
+  // error (a failed point with no error), and the step sweep's points.
   nlohmann::json chart;
   chart["schema"] = kChartSchema;
   chart["about"] = "speed-accuracy chart of the gate (reproduce target speed_accuracy): mean surface RMS against the "
@@ -238,16 +623,19 @@ void speed_accuracy(Context& ctx) {
   chart["machine"] = setting.str();
   chart["quick"] = ctx.quick;
   nlohmann::json list = nlohmann::json::array();
-  for (std::size_t k = 0; k < spec.points.size(); ++k) {
+  const auto add = [&](const SweepPoint& sp, const Point& p, const std::string& method) {
     std::vector<std::string> sets;
-    for (const std::string& o : spec.points[k].overrides) {
+    for (const std::string& o : sp.overrides) {
       if (o.rfind("numerics.end_time=", 0) == 0 || o.rfind("numerics.output_times=", 0) == 0) continue;
       sets.push_back(o);
     }
-    const Point& p = points[k];
-    list.push_back({{"method", p.method}, {"dx", p.dx}, {"overrides", sets}, {"wall_s", p.wall},
+    list.push_back({{"method", method}, {"dx", p.dx}, {"overrides", sets}, {"status", p.status}, {"wall_s", p.wall},
                     {"us_per_particle_step", p.us}, {"rms", p.rms},
                     {"rms_mean", std::isfinite(p.mean_rms) ? nlohmann::json(p.mean_rms) : nlohmann::json()}});
+  };
+  for (std::size_t k = 0; k < spec.points.size(); ++k) add(spec.points[k], points[k], points[k].method);
+  for (std::size_t k = 0; k < step_points.size(); ++k) {
+    add(step_points[k], steps[k], steps[k].method + ", C = " + fixed(steps[k].courant, 3));
   }
   chart["points"] = list;
   write_atomically(dir / "chart.json", chart.dump(1) + "\n");
