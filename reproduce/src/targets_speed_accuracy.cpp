@@ -577,6 +577,19 @@ void speed_accuracy(Context& ctx) {
   }
   write_csv(dir / "orders.csv", "fitted order of the mean surface RMS against dx, per configuration",
             {"method", "order"}, order_rows);
+  // The cost of a step as the gate is scaled up (the paper's configuration,
+  // its completed points): the least-squares exponent q of t_step ~ N^q,
+  // with t_step the wall time over the steps (the steps grow as 1/dx at a
+  // fixed Courant number, N as 1/dx^2).
+  std::vector<std::pair<double, double>> step_cost;
+  for (const Point& p : points) {
+    if (p.method == methods[0] && p.completed && p.steps > 0) step_cost.emplace_back(p.particles, p.wall / p.steps);
+  }
+  const double step_exponent = fitted_order(step_cost);
+  ctx.book->record("speed_accuracy", "p1_paper_step_cost_exponent", step_exponent);
+  remark << "Time per step of " << methods[0] << " against N: t_step ~ N^" << fixed(step_exponent, 2) << " over";
+  for (const auto& [n, t] : step_cost) remark << ' ' << fixed(n, 0) << " (" << fixed(1000 * t, 1) << " ms)";
+  remark << ". ";
   std::vector<const Point*> front;
   for (const Point& p : points) {
     if (!std::isfinite(p.mean_rms)) continue;
