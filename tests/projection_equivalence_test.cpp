@@ -51,6 +51,7 @@ Real max_abs(const std::vector<Real>& v) {
 // Property: built from the same density (rho_i = rho0 in Eq. 25), the
 // right-hand sides of Eq. (25) and Eq. (26) coincide to round-off (1e-12 of
 // their largest value: two independent sums of about 20 terms each).
+// book: equal_sources
 TEST(ProjectionEquivalence, SourcesCoincideForTheSameDensityEq25Eq26) {
   for (const unsigned seed : kSeeds) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -62,11 +63,13 @@ TEST(ProjectionEquivalence, SourcesCoincideForTheSameDensityEq25Eq26) {
     for (std::size_t i = 0; i < b25.size(); ++i) EXPECT_NEAR(b25[i], b26[i], 1e-12 * scale);
   }
 }
+// book: end equal_sources
 
 // Property: with the summation density rho_i in Eq. (25) and rho0 in
 // Eq. (26), the two differ by exactly the factor the algebra predicts,
 // b26_i = (rho_i / rho0) b25_i, particle by particle (to round-off), and the
 // factor is not trivially 1 (fluid densities spread by a few per cent).
+// book: ratio_sources
 TEST(ProjectionEquivalence, SourcesDifferByDensityRatioOtherwiseEq25Eq26) {
   for (const unsigned seed : kSeeds) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -84,6 +87,7 @@ TEST(ProjectionEquivalence, SourcesDifferByDensityRatioOtherwiseEq25Eq26) {
     EXPECT_GT(spread, 1e-3);
   }
 }
+// book: end ratio_sources
 
 // Run the phases of `projection` from the start of a step up to, not
 // including, its PPE source: on return s.x, s.y hold r* and s.vx, s.vy V*.

@@ -68,6 +68,7 @@ BoundaryMap lay_particles(const LatticeGeometry& g, const FluidProperties& fluid
     bmin = std::min(bmin, box.b0);
     bmax = std::max(bmax, box.b1);
   }
+  // book: wall_or_dummy
   std::vector<std::pair<int, int>> wall_nodes, dummy_nodes;
   for (int b = bmin; b <= bmax; ++b) {
     for (int a = amin; a <= amax; ++a) {
@@ -77,6 +78,7 @@ BoundaryMap lay_particles(const LatticeGeometry& g, const FluidProperties& fluid
       else if (d <= 3) dummy_nodes.emplace_back(a, b);
     }
   }
+  // book: end wall_or_dummy
   const auto first_wall = static_cast<Index>(s.size());
   for (const auto& [a, b] : wall_nodes) s.add(at(a, b).x, at(a, b).y, mass, fluid.rho0, ParticleKind::Wall);
   const auto first_dummy = static_cast<Index>(s.size());
@@ -148,12 +150,14 @@ namespace {
 // [Monaghan1994, Eq. (3.4)]: |a| = D [(r0/r)^p1 - (r0/r)^p2] / r at distance
 // r < r0 from the wall, capped so that one step does not carry the particle
 // past r0 (E-08); at or behind the wall (r <= 0, wall lines only) the cap.
+// book: capped_repulsion
 Real capped_repulsion(const WallRepulsion& rep, Real r0, Real r, Real dt) {
   const Real cap = (r0 - r) / (dt * dt);
   if (r <= 0) return cap;
   const Real q = r0 / r;
   return std::min(rep.D * (std::pow(q, rep.p1) - std::pow(q, rep.p2)) / r, cap);
 }
+// book: end capped_repulsion
 }  // namespace
 
 void add_wall_repulsion(const ParticleSet& s, const NeighbourList& nl, const WallRepulsion& rep,
@@ -187,6 +191,7 @@ void add_wall_line_repulsion(const ParticleSet& s, const BoundaryMap& map, const
     if (s.kind[i] != ParticleKind::Fluid) continue;
     const Real x = s.x[i], y = s.y[i];
     for (const auto& b : map.solids_m) {
+      // book: wall_line_distance
       // Signed distance from the box and the outward normal there.
       const Real cx = std::clamp(x, b.x0, b.x1), cy = std::clamp(y, b.y0, b.y1);
       Real d, nx, ny;
@@ -202,6 +207,7 @@ void add_wall_line_repulsion(const ParticleSet& s, const BoundaryMap& map, const
         nx = k == 0 ? -1.0 : k == 1 ? 1.0 : 0.0;
         ny = k == 2 ? -1.0 : k == 3 ? 1.0 : 0.0;
       }
+      // book: end wall_line_distance
       const Real a = capped_repulsion(rep, r0, d, dt);  // along the outward normal
       ax[i] += a * nx;
       ay[i] += a * ny;

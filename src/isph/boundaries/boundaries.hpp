@@ -108,6 +108,7 @@ BoundaryMap lay_particles(const LatticeGeometry& geometry, const FluidProperties
 
 /// The particle whose pressure j carries as seen from a particle at
 /// (xi, yi): j itself unless j is a dummy, else its facing wall (E-15).
+// book: pressure_partner
 [[nodiscard]] inline Index pressure_partner(const ParticleSet& s, const BoundaryMap& map, Index j,
                                             Real xi, Real yi) {
   const Index first = map.candidate_offset[j], last = map.candidate_offset[j + 1];
@@ -124,6 +125,7 @@ BoundaryMap lay_particles(const LatticeGeometry& geometry, const FluidProperties
   }
   return best;
 }
+// book: end pressure_partner
 
 /// Set the pressure of every dummy particle to that of its nearest wall
 /// particle (for output; the operators use pressure_partner).

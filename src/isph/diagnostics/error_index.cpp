@@ -46,6 +46,7 @@ DensityErrorIndex density_error_index(const ParticleSet& s, const NeighbourList&
     const std::size_t first = static_cast<std::size_t>(b) * kSumBlock;
     const std::size_t last = std::min(n, first + kSumBlock);
     for (std::size_t i = first; i < last; ++i) {
+      // book: error_index_particle
       if (s.kind[i] != ParticleKind::Fluid) continue;
       Real rate = 0;  // d rho_i / dt = sum_j m_j (V_i - V_j) . grad_i W_ij
       for (const Index j : nl.of(i)) {
@@ -64,6 +65,7 @@ DensityErrorIndex density_error_index(const ParticleSet& s, const NeighbourList&
         sums.in_abs += std::abs(e_sum);
         ++sums.n_in;
       }
+      // book: end error_index_particle
     }
     blocks[static_cast<std::size_t>(b)] = sums;
   }

@@ -236,6 +236,7 @@ KrylovReport PressurePoissonSolver::krylov_solve(const Preconditioner& M, const 
   return bicgstab(A_, b_, x_, M, params.tolerance, params.max_iterations, krylov_);
 }
 
+// book: amg_reuse
 KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params) {
   // The hierarchy of an earlier step preconditions this one while the rows
   // are the same and it still works: rebuilt after `amg_rebuild_steps`
@@ -261,6 +262,7 @@ KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params)
   amg_fresh_iterations_ = amg_last_iterations_ = k.iterations;
   return k;
 }
+// book: end amg_reuse
 
 PressurePoissonSolver::CarriedState PressurePoissonSolver::carried_state() const {
   CarriedState c;

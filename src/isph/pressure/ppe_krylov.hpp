@@ -88,7 +88,9 @@ class JacobiPreconditioner {
 /// break (5e3 unknowns) ran in 2.84 s instead of 3.24 s on an idle machine,
 /// but in 17.8 s instead of 6.1 s with the other core busy; from 16384 on, the
 /// tank of 1e5 particles runs 2.0 times faster at 2 threads than at 1.
+// book: team_threshold
 inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
+// book: end team_threshold
 
 /// The work vectors of bicgstab, kept by a caller that solves every step so
 /// that no solve allocates them anew.
@@ -136,6 +138,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
         for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
         rho_new = r0_norm2 = team::dot(scratch, turn, r, r);
       }
+      // book: bicgstab_iteration
       const Real beta = (rho_new / rho) * (alpha / omega);
       rho = rho_new;
       team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {
@@ -166,6 +169,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
         return r.segment(first, len).squaredNorm();
       });
       if (omega == 0.0) break;  // stagnation
+      // book: end bicgstab_iteration
     }
     // The true residual, not the recurrence's.
     team::residual(K, x, b, r);
@@ -229,6 +233,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
       std::fill(g.begin(), g.end(), 0.0);
       g[0] = beta;
       std::size_t j = 0;
+      // book: gmres_arnoldi
       for (; j < m && k < max_iterations; ++j) {
         ++k;
         M.apply(work.v[j], work.z[j]);
@@ -265,6 +270,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
           break;
         }
       }
+      // book: end gmres_arnoldi
       // y = H^{-1} g (upper triangular, j x j), x += Z y
       for (std::size_t r = j; r-- > 0;) {
         Real t = g[r];

@@ -30,6 +30,7 @@ std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
       if (inner[k] == i) diag[static_cast<std::size_t>(i)] = value[k];
     }
   }
+  // book: strength
   // strong[k]: the entry k = (i, j), j != i, passes |k_ij| >= theta sqrt(k_ii k_jj)
   std::vector<char> strong(static_cast<std::size_t>(outer[n]), 0);
   for (int i = 0; i < n; ++i) {
@@ -40,6 +41,7 @@ std::vector<int> aggregate(const Matrix& K, Real theta, int& count) {
                                                              diag[static_cast<std::size_t>(j)]);
     }
   }
+  // book: end strength
   std::vector<int> agg(static_cast<std::size_t>(n), -1);
   // A row with no coupling at all (a Dirichlet row of the stable numbering,
   // poisson_solver.cpp) belongs to no aggregate: the smoother solves it
@@ -295,12 +297,15 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       times_.aggregation += seconds_since(t0);
       if (coarse == 0 || coarse >= n) break;  // nothing to coarsen: this is the coarsest level
       t0 = std::chrono::steady_clock::now();
+      // book: prolongation_step
       const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
       fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega);
       fine.R = fine.P.transpose();
+      // book: end prolongation_step
       times_.prolongation += seconds_since(t0);
     }
     const auto t0 = std::chrono::steady_clock::now();
+    // book: galerkin
     // (R K) P rather than R (K P): R K has a row per coarse node, about a
     // sixth of the rows of K P, and its temporary is the smaller by as much.
     // Measured on the still tank's PPE (ppe_solver_benchmark --tank, one
@@ -308,6 +313,7 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
     // unknowns; leaving R K's rows unsorted cut the Galerkin product by
     // 10-25 % and the set-up at 1e5 unknowns from 0.31-0.38 s to 0.23 s.
     Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l), Columns::AsFound), levels_[l].P, Columns::Sorted);
+    // book: end galerkin
     times_.galerkin += seconds_since(t0);
     if (levels_.size() == l + 1) levels_.emplace_back();
     ++l;
@@ -376,6 +382,7 @@ void SmoothedAggregationAmg::restore(Hierarchy h) {
 
 // One V(1,1)-cycle on level l for K_l x = b from x = 0; every loop is a
 // work-sharing loop of the calling team (team_linear_algebra.hpp).
+// book: v_cycle
 void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) const {
   const Level& L = levels_[l];
   const Matrix& A = op(l);
@@ -399,6 +406,7 @@ void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) co
     x.segment(i, m) += w * L.inv_diag.segment(i, m).cwiseProduct(L.r.segment(i, m));
   });
 }
+// book: end v_cycle
 
 double SmoothedAggregationAmg::operator_complexity() const {
   if (levels_.empty()) return 0.0;

@@ -96,6 +96,7 @@ class DotScratch {
   }
   /// Every thread of the team calls it with the same turn sequence; the
   /// caller must have called reserve(n) before the parallel region.
+  // book: fixed_block_sum
   template <class Block>
   Real reduce(Eigen::Index n, int& turn, Block&& block) {
     std::vector<Real>& s = sums_[static_cast<std::size_t>(turn)];
@@ -111,6 +112,7 @@ class DotScratch {
     for (long k = 0; k < blocks; ++k) total += s[static_cast<std::size_t>(k)];
     return total;
   }
+  // book: end fixed_block_sum
 
  private:
   std::vector<Real> sums_[2];

@@ -25,9 +25,11 @@ namespace isph {
 
 struct IsphParameters {
   FluidProperties fluid;
+  // book: smoothing_length
   Real dx = 0.0035;        ///< initial particle spacing l0 [m] (§6.1)
   Real h_over_dx = 1.2;    ///< §3.3, errata E-04
   Real eta_over_h = 0.1;   ///< Eqs. (6), (27), (28), errata E-05
+  // book: end smoothing_length
 
   /// incompressible (the PPE of §4, the paper's) or weakly_compressible
   /// (an equation of state, the baseline: scheme_weakly_compressible.hpp).

@@ -96,9 +96,11 @@ class Projection {
   /// Advance from t to t + dt: run the phases in order. On entry the
   /// workspace's neighbours and densities belong to the current positions;
   /// on exit they belong to the new positions, free-surface flags included.
+  // book: advance
   void advance(StepWorkspace& ws, Real dt, StepReport& report) const {
     for (const StepPhase& phase : phases()) phase.run(ws, dt, report);
   }
+  // book: end advance
 };
 
 /// The shifting phase of an extension (particle_shifting.hpp), one per method.

@@ -22,6 +22,7 @@ void DensityInvariantProjection::build_source(StepWorkspace& ws, Real dt) {
 
 namespace {
 using PredictWith = StepWorkspace::PredictWith;
+// book: phases_density_invariant
 // The phases of Fig. 1 for projection (2), in order.
 constexpr StepPhase kPhases[] = {
     {"body and viscous acceleration at r_t", "Eq. (16)",
@@ -42,6 +43,7 @@ constexpr StepPhase kPhases[] = {
      [](StepWorkspace& ws, Real dt, StepReport&) { ws.update_positions(dt); }},
     shared_phase::kStateAtNew,
 };
+// book: end phases_density_invariant
 }  // namespace
 
 std::span<const StepPhase> DensityInvariantProjection::phases() const { return kPhases; }

@@ -16,6 +16,7 @@ void DivergenceFreeProjection::build_source(StepWorkspace& ws, Real dt) {
 
 namespace {
 using PredictWith = StepWorkspace::PredictWith;
+// book: phases_divergence_free
 // The phases of Fig. 1 for projection (1), in order.
 constexpr StepPhase kPhases[] = {
     {"body and viscous acceleration at r_t", "Eq. (10)",
@@ -36,6 +37,7 @@ constexpr StepPhase kPhases[] = {
      [](StepWorkspace& ws, Real dt, StepReport&) { ws.update_positions(dt); }},
     shared_phase::kStateAtNew,
 };
+// book: end phases_divergence_free
 }  // namespace
 
 std::span<const StepPhase> DivergenceFreeProjection::phases() const { return kPhases; }

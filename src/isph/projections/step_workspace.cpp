@@ -23,6 +23,7 @@ void StepWorkspace::search_and_density() {
   cells_.find_neighbours(s_.x, s_.y, nl_, first_dummy());
   timings.search += since(t0);
   t0 = Clock::now();
+  // book: density_at_predicted
   rho_sum_.resize(s_.size());
   density_summation(s_, nl_, kernel_, rho_sum_);  // Eq. (2)
   if (params_.scheme == Scheme::WeaklyCompressible) {
@@ -35,6 +36,7 @@ void StepWorkspace::search_and_density() {
       s_.rho[i] = s_.kind[i] == ParticleKind::Fluid ? rho_sum_[i] : params_.fluid.rho0;  // errata E-11
     }
   }
+  // book: end density_at_predicted
   timings.density += since(t0);
 }
 
@@ -75,6 +77,7 @@ void StepWorkspace::save_start_of_step() {
   vy0_ = s_.vy;
 }
 
+// book: predictor
 void StepWorkspace::predict_velocity(Real dt) {
   for (std::size_t i = 0; i < s_.size(); ++i) {
     if (s_.kind[i] != ParticleKind::Fluid) continue;
@@ -92,6 +95,7 @@ void StepWorkspace::predict_positions(PredictWith which, Real dt) {
     s_.y[i] = y0_[i] + vy[i] * dt;
   }
 }
+// book: end predictor
 
 std::size_t StepWorkspace::flag_free_surface() {
   const auto t0 = Clock::now();
@@ -112,6 +116,7 @@ PpeReport StepWorkspace::solve_pressure() {
   return report;
 }
 
+// book: corrector
 void StepWorkspace::correct_velocity(Real dt) {
   const auto t0 = Clock::now();
   // (1/rho*) grad P goes into the acceleration arrays: a was read by the
@@ -142,6 +147,7 @@ void StepWorkspace::update_positions(Real dt) {
     s_.y[i] = y0_[i] + 0.5 * (vy0_[i] + s_.vy[i]) * dt;
   }
 }
+// book: end corrector
 
 ShiftSummary StepWorkspace::shift_particles(Real dt) {
   const auto t0 = Clock::now();

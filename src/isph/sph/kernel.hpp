@@ -54,6 +54,7 @@ class CubicSplineKernel2D {
   /// Radius beyond which W and grad W vanish: kh with k = 2 (§3.3).
   [[nodiscard]] Real support_radius() const { return 2.0 * h_; }
 
+  // book: kernel_eq8
   /// Eq. (8): W(r) for r >= 0.
   [[nodiscard]] Real W(Real r) const {
     const Real q = r * inv_h_;
@@ -75,6 +76,7 @@ class CubicSplineKernel2D {
     }
     return 0.0;
   }
+  // book: end kernel_eq8
 
   /// Eq. (7): grad_i W_ij, with (dx, dy) = x_i - x_j and r = |x_i - x_j|.
   /// Coincident particles (r = 0) get a zero gradient: the direction is

@@ -85,6 +85,7 @@ void CellLinkedList::build(std::span<const Real> x, std::span<const Real> y) {
   ny_ = static_cast<std::size_t>(span_y) + 1;
   const std::size_t ncells = nx_ * ny_;
 
+  // book: cell_filing
   // Counting sort of the particles by cell: count, prefix-sum, scatter.
   cell_start_.assign(ncells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -96,6 +97,7 @@ void CellLinkedList::build(std::span<const Real> x, std::span<const Real> y) {
   counts_to_offsets(cell_start_);
   std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<Index>(i);
+  // book: end cell_filing
   // The positions in cell order: the search reads the candidates of a
   // stencil row from consecutive memory (the same numbers, so the same
   // neighbours in the same order as reading x[j], y[j]).
@@ -132,6 +134,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
     std::size_t count = 0;  // entries of `mine` in use (its size is the capacity)
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t before = count;
+      // book: nine_cells
       const std::size_t c = cell_of_[i];
       const std::size_t cx = c % nx_, cy = c / nx_;
       const std::size_t x0 = cx > 0 ? cx - 1 : 0, x1 = std::min(cx + 1, nx_ - 1);
@@ -151,6 +154,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
         }
       }
       out.offset[i] = static_cast<Index>(count - before);
+      // book: end nine_cells
     }
 #pragma omp barrier
 #pragma omp single

@@ -11,6 +11,7 @@ inline std::ptrdiff_t count_of(const ParticleSet& s) {
 }
 }  // namespace
 
+// book: density_summation
 void density_summation(const ParticleSet& s, const NeighbourList& nl,
                        const CubicSplineKernel2D& kernel, std::span<Real> rho_out) {
   const Real w0 = kernel.W(0.0);
@@ -25,7 +26,9 @@ void density_summation(const ParticleSet& s, const NeighbourList& nl,
     rho_out[i] = rho;
   }
 }
+// book: end density_summation
 
+// book: divergence_difference
 void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            const CubicSplineKernel2D& kernel, std::span<const Real> fx,
                            std::span<const Real> fy, std::span<Real> div_out) {
@@ -41,6 +44,7 @@ void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
     div_out[i] = sum / s.rho[i];
   }
 }
+// book: end divergence_difference
 
 void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
                           const CubicSplineKernel2D& kernel, std::span<const Real> fx,

@@ -79,6 +79,7 @@ void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
 /// (1/rho) grad P in the symmetric form (see the header), where particle i
 /// reads the pressure of neighbour j as p_seen(i, j) (a dummy's depends on
 /// who looks, boundaries.hpp). Inline template: one loop for every caller.
+// book: pressure_gradient
 template <class PressureSeen>
 void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& nl,
                                      const CubicSplineKernel2D& kernel, std::span<const Real> p,
@@ -101,6 +102,7 @@ void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& 
     gy_out[i] = gy;
   }
 }
+// book: end pressure_gradient
 
 /// (1/rho) grad P in the symmetric form, of the pressure p as it stands.
 inline void pressure_gradient_over_rho(const ParticleSet& s, const NeighbourList& nl,
