@@ -1,5 +1,5 @@
 /**
-# §4, the Krylov solver of the PPE: preconditioned BiCGSTAB in one team
+# §4, the Krylov solvers of the PPE: preconditioned GMRES and BiCGSTAB in one team
 
 The PPE matrix is not symmetric (the dummy rule of §3.5 folds a dummy's
 coefficient onto its wall in the fluid row only), so conjugate gradients has
