@@ -61,7 +61,7 @@ def run_once(scene, binary, sets, threads, out):
     return record, (sum(its) / len(its) if its else float("nan"))
 
 
-def cpu_mean_ratio(value, base):
+def safe_ratio(value, base):
     return value / base if base else float("nan")
 
 
@@ -100,7 +100,7 @@ def main():
         phase_text = ", ".join(f"{k} {statistics.median(v):.3f}" for k, v in sorted(phases.items()))
         its = statistics.mean(i for _, i in runs)
         print(f"{label:>12}: wall {med:.3f} s (min {min(wall):.3f}, max {max(wall):.3f}), "
-              f"ratio {med / base:.3f}; CPU {cpu_med:.3f} s, ratio {cpu_mean_ratio(cpu_med, cpu_base):.3f}; PPE iterations/step {its:.2f}, load {loads}; {phase_text}"
+              f"ratio {med / base:.3f}; CPU {cpu_med:.3f} s, ratio {safe_ratio(cpu_med, cpu_base):.3f}; PPE iterations/step {its:.2f}, load {loads}; {phase_text}"
               + (f"; set {' '.join(sets)}" if sets else ""))
 
 
