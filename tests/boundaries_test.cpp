@@ -204,5 +204,52 @@ TEST(WallPenetration, CountsFluidInsideSolidsSec35) {
   EXPECT_EQ(count_wall_penetrations(t.s, t.map), 1U);
 }
 
+// Property (E-22): push_out mirrors a particle found inside a solid across
+// the nearest face (as far outside as it was inside), removes the part of
+// its velocity into that face and keeps the rest; in a corner of the tank
+// it is mirrored through both faces. A particle not inside (even within
+// half a spacing of the wall line, which is no penetration) is not touched.
+TEST(WallPenetration, PushOutMirrorsThroughTheNearestFaceE22) {
+  Laid t(tank_geometry(6 * kDx, 4 * kDx, 6 * kDx, kDx));
+  const auto in = static_cast<std::size_t>(t.at(3, 1));
+  const auto leaving = static_cast<std::size_t>(t.at(4, 2));
+  const auto shallow = static_cast<std::size_t>(t.at(2, 2));
+  const auto corner = static_cast<std::size_t>(t.at(1, 3));
+  t.s.y[in] = -0.8 * kDx;
+  t.s.vx[in] = 0.3;
+  t.s.vy[in] = -1.0;
+  t.s.y[leaving] = -0.9 * kDx;
+  t.s.vy[leaving] = 0.2;  // already moving out: kept
+  t.s.y[shallow] = -0.3 * kDx;  // inside the wall line by less than dx / 2
+  t.s.vy[shallow] = -0.5;
+  t.s.x[corner] = -0.7 * kDx;
+  t.s.y[corner] = -0.9 * kDx;
+  t.s.vx[corner] = -1.0;
+  t.s.vy[corner] = -1.0;
+  ASSERT_EQ(count_wall_penetrations(t.s, t.map), 3U);
+  const ParticleSet before = t.s;
+  EXPECT_EQ(push_out_of_solids(t.s, t.map), 3U);
+  EXPECT_EQ(count_wall_penetrations(t.s, t.map), 0U);
+  // Mirrors of a few spacings: exact to the rounding of 2 d added to x.
+  const Real tol = 1e-15;
+  EXPECT_NEAR(t.s.y[in], 0.8 * kDx, tol);
+  EXPECT_EQ(t.s.x[in], before.x[in]);
+  EXPECT_EQ(t.s.vx[in], 0.3);
+  EXPECT_EQ(t.s.vy[in], 0.0);
+  EXPECT_NEAR(t.s.y[leaving], 0.9 * kDx, tol);
+  EXPECT_EQ(t.s.vy[leaving], 0.2);
+  EXPECT_NEAR(t.s.x[corner], 0.7 * kDx, tol);
+  EXPECT_NEAR(t.s.y[corner], 0.9 * kDx, tol);
+  EXPECT_EQ(t.s.vx[corner], 0.0);
+  EXPECT_EQ(t.s.vy[corner], 0.0);
+  for (std::size_t i = 0; i < t.s.size(); ++i) {
+    if (i == in || i == leaving || i == corner) continue;
+    EXPECT_EQ(t.s.x[i], before.x[i]) << i;
+    EXPECT_EQ(t.s.y[i], before.y[i]) << i;
+    EXPECT_EQ(t.s.vy[i], before.vy[i]) << i;
+  }
+  EXPECT_EQ(push_out_of_solids(t.s, t.map), 0U);  // nothing left inside
+}
+
 }  // namespace
 }  // namespace isph

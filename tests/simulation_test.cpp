@@ -129,6 +129,66 @@ TEST(Simulation, WallPenetrationBeyondLimitStopsTheRun) {
   }
 }
 
+// Property (E-22): with walls.penetrated = push_out the same penetration
+// does not stop the run: the step moves the particle back above the bed
+// and counts it, and the next step counts nothing. The message of the
+// default names the particle and the key.
+TEST(Simulation, PushOutReturnsAPenetratedParticleE22) {
+  IsphParameters p;
+  p.repulsion.from = RepulsionFrom::WallParticles;
+  {
+    Simulation sim = small_tank(p);
+    sim.particles().y[2] = -0.8 * sim.parameters().dx;
+    const std::string what = failure_of_next_step(sim);
+    EXPECT_NE(what.find("fluid particle 2, at ("), std::string::npos) << what;
+    EXPECT_NE(what.find("walls.penetrated = push_out"), std::string::npos) << what;
+  }
+  p.penetrated = PenetrationResponse::PushOut;
+  Simulation sim = small_tank(p);
+  sim.particles().y[2] = -0.8 * sim.parameters().dx;
+  const StepReport r1 = sim.step();
+  EXPECT_EQ(r1.pushed_out, 1U);
+  EXPECT_EQ(r1.penetrations, 0U);
+  EXPECT_GT(sim.particles().y[2], 0.0);  // above the bed's wall line
+  const StepReport r2 = sim.step();
+  EXPECT_EQ(r2.pushed_out, 0U);
+  EXPECT_EQ(r2.penetrations, 0U);
+}
+
+// Property (E-22): without a penetration, push_out changes nothing: ten
+// steps of the tank are the same to the bit with either choice.
+TEST(Simulation, PushOutLeavesARunWithoutPenetrationsBitIdenticalE22) {
+  IsphParameters p;
+  Simulation fail = small_tank(p);
+  p.penetrated = PenetrationResponse::PushOut;
+  Simulation push = small_tank(p);
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(fail.step().pushed_out, 0U);
+    EXPECT_EQ(push.step().pushed_out, 0U);
+  }
+  EXPECT_EQ(fail.particles().x, push.particles().x);
+  EXPECT_EQ(fail.particles().y, push.particles().y);
+  EXPECT_EQ(fail.particles().vx, push.particles().vx);
+  EXPECT_EQ(fail.particles().p, push.particles().p);
+}
+
+// Property: a fluid particle past a side of the domain fails the run, and
+// the message names it and where it is; one above the walls is spray in
+// the open air over the tank, not outside (it falls back).
+TEST(Simulation, LeavingTheDomainIsThroughTheSidesNotTheOpenTop) {
+  Simulation above = small_tank(IsphParameters{});
+  (void)above.step();
+  above.particles().y[5] = 1.0;  // 1 m above a tank 0.04 m high
+  above.particles().vy[5] = 0.0;
+  EXPECT_EQ(above.step().outside_domain, 0U);
+  Simulation beside = small_tank(IsphParameters{});
+  (void)beside.step();
+  beside.particles().x[5] = 1.0;  // 1 m past the right wall of a 0.035 m tank
+  const std::string what = failure_of_next_step(beside);
+  EXPECT_NE(what.find("left the domain"), std::string::npos) << what;
+  EXPECT_NE(what.find("fluid particle 5, at (1"), std::string::npos) << what;
+}
+
 // Property: a deliberately unstable run (dt = 0.05 s, 50 times the paper's,
 // Courant number far above 1 once the water moves) ends in a RunFailure
 // naming a step, within 40 steps, instead of running on with garbage.

@@ -12,8 +12,10 @@ in time; Fig. 4, Fig. 7 and Table 2 take the paper's times from it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #include "isph/diagnostics/flow_diagnostics.hpp"
 #include "reproduce.hpp"
@@ -450,19 +452,55 @@ void fig5(Context& ctx) {
   write_csv(dir / "discharge.csv", "discharge under the gate [m^2/s] and front position [m]", {"t", "q", "front"}, rows);
   ctx.book->record("fig5", "reached_time", r.outcome.simulated_time);
   // Quasi-steady outflow: the coefficient of variation of the discharge over
-  // the last third of the paper's time (0.35-0.53 s).
-  double sum = 0, sum2 = 0;
+  // the last third of the paper's time (0.35-0.53 s), each step weighted by
+  // its dt (the step follows the flow, E-23).
+  double sum = 0, sum2 = 0, span = 0;
   int n = 0;
+  double courant_max = 0, pushed_out = 0, atmospheric = 0;
   for (std::size_t i = 0; i < s.rows(); ++i) {
+    courant_max = std::max(courant_max, s["courant"][i]);
+    pushed_out += s["pushed_out"][i];
+    atmospheric += s["ppe_atmospheric"][i];
     if (s["t"][i] < 0.35) continue;
-    sum += s["discharge_gate"][i];
-    sum2 += s["discharge_gate"][i] * s["discharge_gate"][i];
+    const double w = s["dt"][i], q = s["discharge_gate"][i];
+    sum += w * q;
+    sum2 += w * q * q;
+    span += w;
     ++n;
   }
-  const double mean = n ? sum / n : NAN;
+  const double mean = span > 0 ? sum / span : NAN;
   ctx.book->record("fig5", "discharge_cv_late",
-                   n > 10 && r.outcome.simulated_time > 0.525 ? std::sqrt(std::max(sum2 / n - mean * mean, 0.0)) / mean : NAN);
+                   n > 10 && r.outcome.simulated_time > 0.525
+                       ? std::sqrt(std::max(sum2 / span - mean * mean, 0.0)) / mean
+                       : NAN);
+  ctx.book->record("fig5", "steps", static_cast<double>(r.outcome.steps));
+  ctx.book->record("fig5", "courant_max", courant_max);
+  ctx.book->record("fig5", "pushed_out", pushed_out);
+  ctx.book->record("fig5", "atmospheric", atmospheric);
   if (r.outcome.status != RunOutcome::Status::Completed) ctx.book->remark("fig5", "The run stopped: " + r.outcome.message);
+  // The reach under changes of round-off only: the same run with the PPE
+  // solved to 1e-4 and 1e-6 instead of 1e-5, and by BiCGSTAB instead of
+  // GMRES (the surface moves by less than 1e-5 m between them on the gate,
+  // Performance). At the paper's fixed 1 ms two of these four runs stopped
+  // before 0.53 s (E-23); a reach that is the flow's, not the rounding's,
+  // is reached by all.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> perturbed{
+      {"gate_wall_tol1e-4", {"solver.tolerance=1e-4"}},
+      {"gate_wall_tol1e-6", {"solver.tolerance=1e-6"}},
+      {"gate_wall_bicgstab", {"solver.krylov=bicgstab"}}};
+  int reaching = 0;
+  std::string reaches;
+  for (const auto& [name, overrides] : perturbed) {
+    const Run& p = ctx.run(name, "gate_wall.json", overrides);
+    reaching += p.outcome.simulated_time > 0.525 ? 1 : 0;
+    std::ostringstream o;
+    o << (reaches.empty() ? "" : "; ") << overrides.front() << ": " << std::setprecision(3)
+      << p.outcome.simulated_time << " s" << (p.outcome.message.empty() ? "" : " (" + p.outcome.message + ")");
+    reaches += o.str();
+  }
+  ctx.book->record("fig5", "perturbed_reaching", reaching);
+  ctx.book->remark("fig5", "The reach with the round-off changed (the same scene, the PPE's tolerance or Krylov method "
+                           "changed): " + reaches + ".");
 }
 
 }  // namespace

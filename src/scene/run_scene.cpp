@@ -49,7 +49,7 @@ namespace {
 std::string steps_header(Scheme scheme) {
   return std::string("step,t,dt,courant,vmax,fluid_particles,surface_particles,ppe_unknowns,ppe_iterations,"
          "ppe_residual,ppe_atmospheric,Ed_interior_continuity,Ed_all_continuity,Ed_interior_summation,"
-         "Ed_all_summation,mean_abs_interior_summation,penetrations,outside_domain,removed_step,"
+         "Ed_all_summation,mean_abs_interior_summation,penetrations,pushed_out,outside_domain,removed_step,"
          "removed_total,fluid_mass,mass_out,mass_balance,front_x,discharge_gate,t_search,t_density,t_ppe_assembly,t_ppe_solve,t_update,"
          "speed_ratio,closest_pair_dx,density_drift,hydrostatic_error,interior_surface,trip_overspeed,"
          "trip_clustering,trip_density_drift,trip_hydrostatic_error,trip_interior_surface") +
@@ -64,7 +64,7 @@ std::string steps_row(const StepReport& r, const Simulation& sim, double front, 
     << ',' << r.fluid_particles << ',' << r.surface_count << ',' << r.ppe.unknowns << ',' << r.ppe.iterations << ','
     << r.ppe.residual << ',' << r.ppe.atmospheric << ',' << r.error.interior_continuity << ',' << r.error.all_continuity << ','
     << r.error.interior_summation << ',' << r.error.all_summation << ','
-    << r.error.interior_mean_abs_summation << ',' << r.penetrations << ',' << r.outside_domain << ','
+    << r.error.interior_mean_abs_summation << ',' << r.penetrations << ',' << r.pushed_out << ',' << r.outside_domain << ','
     << r.removed << ',' << sim.removed_total() << ',' << r.fluid_mass << ',' << sim.mass_out() << ','
     << balance << ',' << front << ',' << q << ',' << r.timings.search
     << ',' << r.timings.density << ',' << r.timings.ppe_assembly << ',' << r.timings.ppe_solve << ','
@@ -180,7 +180,8 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
     steps = reopen_steps_csv(dir / "steps.csv", progress.steps_csv_bytes);
     // The state at the interrupt is the checkpoint's: its files are superseded,
     // and the series is the checkpoint's again (without them).
-    for (const char* stale : {"particles_interrupted.vtp", "particles_interrupted.csv", "surface_interrupted.csv"}) {
+    for (const char* stale : {"particles_interrupted.vtp", "particles_interrupted.csv", "surface_interrupted.csv",
+                              "particles_failed.vtp", "particles_failed.csv", "surface_failed.csv"}) {
       fs::remove(dir / stale, ec);
     }
     write_atomically(dir / "particles.pvd", pvd_series(series));
@@ -256,6 +257,14 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
     out.status = RunOutcome::Status::Failed;
     out.message = e.what();  // the checkpoint of the last output time stays (checkpoint.hpp)
     out.failure = to_string(e.kind());
+    // The state where the failure was found, for a look in ParaView at the
+    // particle the message names (after the PPE failed: the positions r* of
+    // the unfinished step). Its own failure to write loses nothing else.
+    try {
+      write_output("failed");
+    } catch (const std::exception& w) {
+      out.message += std::string(" (the failed state was not written: ") + w.what() + ")";
+    }
     for (std::size_t k = 0; k < kMeasuredFailures.size(); ++k) {  // a stopping detector's trip
       if (kMeasuredFailures[k] == e.kind() && progress.first_trip_step[k] == 0) {
         progress.first_trip_step[k] = sim.steps();

@@ -64,6 +64,8 @@ const std::vector<Key>& keys() {
       {"walls.repulsion_r0_over_dx", 0.5, "-", Kind::Positive, "cut-off r0 of the repulsive force, in dx", {0, 3}},
       {"walls.repulsion_from", "wall_lines", "-", Kind::Text,
        "repulsion measured from wall_particles [Monaghan1994] or from wall_lines (the solids' faces: no gap between particles)"},
+      {"walls.penetrated", "fail", "-", Kind::Text,
+       "a fluid particle found inside a solid: fail the run, or push_out (mirrored back through the nearest face, u.n = 0; E-22)"},
       {"physics.rho0", 1000.0, "kg/m^3", Kind::Positive, "density of water", {0, 1e5}},
       {"physics.mu", 1.0e-3, "Pa s", Kind::Number, "dynamic viscosity", {0, 1e6}},
       {"physics.gravity", -9.81, "m/s^2", Kind::Number, "vertical gravity (negative: down)", {-1e4, 1e4}},
@@ -393,6 +395,7 @@ void validate(const Scene& s, const Reporter& r) {
   check_name(r, "method.density_correction", s.text("method.density_correction"), density_correction_from_name);
   check_name(r, "method.free_surface", s.text("method.free_surface"), free_surface_criterion_from_name);
   check_name(r, "walls.repulsion_from", s.text("walls.repulsion_from"), repulsion_from_name);
+  check_name(r, "walls.penetrated", s.text("walls.penetrated"), penetration_response_from_name);
   check_name(r, "method.free_surface_pressure", s.text("method.free_surface_pressure"), free_surface_pressure_from_name);
   check_name(r, "solver.preconditioner", s.text("solver.preconditioner"), ppe_preconditioner_from_name);
   check_name(r, "solver.krylov", s.text("solver.krylov"), ppe_krylov_from_name);
@@ -610,6 +613,7 @@ SceneSetup build_setup(const Scene& s) {
   p.repulsion.D = s.number("walls.repulsion_D");
   p.repulsion.r0_over_dx = s.number("walls.repulsion_r0_over_dx");
   p.repulsion.from = repulsion_from_name(s.text("walls.repulsion_from"));
+  p.penetrated = penetration_response_from_name(s.text("walls.penetrated"));
   p.time.dt_fixed = s.number("numerics.dt");
   p.time.dt_max = s.number("numerics.dt");
   p.time.alpha = s.number("numerics.cfl_alpha");

@@ -251,20 +251,58 @@ void remove_fluid_particles(ParticleSet& s, BoundaryMap& map, const std::vector<
   map = std::move(m);
 }
 
-std::size_t count_wall_penetrations(const ParticleSet& s, const BoundaryMap& map) {
+bool inside_a_solid(const ParticleSet& s, const BoundaryMap& map, std::size_t i) {
+  if (s.kind[i] != ParticleKind::Fluid) return false;
   const Real half = 0.5 * map.dx;
+  for (const auto& b : map.solids_m) {
+    if (s.x[i] > b.x0 + half && s.x[i] < b.x1 - half && s.y[i] > b.y0 + half && s.y[i] < b.y1 - half) return true;
+  }
+  return false;
+}
+
+std::size_t count_wall_penetrations(const ParticleSet& s, const BoundaryMap& map) {
   std::size_t count = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) count += inside_a_solid(s, map, i) ? 1 : 0;
+  return count;
+}
+
+// Mirror across the wall line: a particle d inside a face ends d outside
+// it, with its normal velocity into the face removed (E-22). The face is
+// the nearest of the solid that holds the particle; where two solids meet
+// (a corner of the tank: the bed and a side wall) the image can land in
+// the other one, and the mirror is taken again from there (at most four
+// times; a particle still inside a solid after that stays, and fails the
+// penetration check).
+std::size_t push_out_of_solids(ParticleSet& s, const BoundaryMap& map) {
+  std::size_t moved = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.kind[i] != ParticleKind::Fluid) continue;
-    for (const auto& b : map.solids_m) {
-      if (s.x[i] > b.x0 + half && s.x[i] < b.x1 - half && s.y[i] > b.y0 + half &&
-          s.y[i] < b.y1 - half) {
-        ++count;
-        break;
+    if (!inside_a_solid(s, map, i)) continue;
+    for (int pass = 0; pass < 4; ++pass) {
+      Real depth = std::numeric_limits<Real>::infinity(), nx = 0, ny = 0;
+      for (const auto& b : map.solids_m) {
+        if (!(s.x[i] > b.x0 && s.x[i] < b.x1 && s.y[i] > b.y0 && s.y[i] < b.y1)) continue;
+        const Real d[4] = {s.x[i] - b.x0, b.x1 - s.x[i], s.y[i] - b.y0, b.y1 - s.y[i]};
+        const Real n[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+        for (int f = 0; f < 4; ++f) {
+          if (d[f] < depth) {
+            depth = d[f];
+            nx = n[f][0];
+            ny = n[f][1];
+          }
+        }
+      }
+      if (!std::isfinite(depth)) break;  // in no solid: out
+      s.x[i] += 2 * depth * nx;
+      s.y[i] += 2 * depth * ny;
+      const Real vn = s.vx[i] * nx + s.vy[i] * ny;
+      if (vn < 0) {
+        s.vx[i] -= vn * nx;
+        s.vy[i] -= vn * ny;
       }
     }
+    ++moved;
   }
-  return count;
+  return moved;
 }
 
 }  // namespace isph

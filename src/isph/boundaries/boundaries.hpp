@@ -154,6 +154,24 @@ inline constexpr NameTable<RepulsionFrom, 2> kRepulsionForms{
 }
 [[nodiscard]] inline const char* to_string(RepulsionFrom f) { return name_of(f, kRepulsionForms); }
 
+/// What a fluid particle found inside a solid at the end of a step
+/// (inside_a_solid: more than dx/2 beyond its wall line) does to the run.
+/// - Fail (the default): the run stops, naming the particle (the
+///   penetration check of simulation.hpp, with `run.penetration_limit`).
+/// - PushOut: the particle is mirrored back across the face of the solid it
+///   is nearest (the wall line, as far outside as it was inside), and the
+///   part of its velocity into that face is removed (u.n = 0, the
+///   no-penetration condition; nothing reflected, so no energy made); the
+///   step then counts it. Not in the paper (errata E-22). Only particles
+///   that would have failed the run move, so a run without penetrations is
+///   the same to the bit with either choice.
+enum class PenetrationResponse { Fail, PushOut };
+inline constexpr NameTable<PenetrationResponse, 2> kPenetrationResponses{
+    {{"fail", PenetrationResponse::Fail}, {"push_out", PenetrationResponse::PushOut}}};
+[[nodiscard]] inline PenetrationResponse penetration_response_from_name(std::string_view name) {
+  return choose_by_name("wall penetration response", name, kPenetrationResponses);
+}
+
 /// Parameters of the repulsive wall force [Monaghan1994, Eq. (3.4)].
 struct WallRepulsion {
   Real D = 1.0;               ///< strength [m^2/s^2], about g times the water depth
@@ -184,8 +202,19 @@ void add_wall_line_repulsion(const ParticleSet& s, const BoundaryMap& map, const
 /// std::invalid_argument if a wall or dummy particle is flagged.
 void remove_fluid_particles(ParticleSet& s, BoundaryMap& map, const std::vector<char>& remove);
 
-/// Number of fluid particles that have crossed into a solid by more than
-/// half a lattice spacing beyond its wall-particle line (the dummy zone).
+/// Whether particle i is a fluid particle that has crossed into a solid by
+/// more than half a lattice spacing beyond its wall-particle line (the
+/// dummy zone).
+[[nodiscard]] bool inside_a_solid(const ParticleSet& s, const BoundaryMap& map, std::size_t i);
+
+/// Number of fluid particles inside a solid (inside_a_solid).
 [[nodiscard]] std::size_t count_wall_penetrations(const ParticleSet& s, const BoundaryMap& map);
+
+/// PenetrationResponse::PushOut: every fluid particle inside a solid
+/// (inside_a_solid) is mirrored across the nearest face of the solid that
+/// holds it, again from there if the image lies in another solid (a corner),
+/// and its velocity component into each such face is set to zero. Returns
+/// how many were moved.
+std::size_t push_out_of_solids(ParticleSet& s, const BoundaryMap& map);
 
 }  // namespace isph

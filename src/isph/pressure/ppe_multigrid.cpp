@@ -215,12 +215,16 @@ Real jacobi_spectral_bound(const Matrix& K, const Eigen::VectorXd& inv_diag) {
 
 // C = A B (row-major, Gustavson's row-by-row product) in one pass: each
 // thread takes a contiguous range of rows, gathers each row in a dense
-// accumulator over C's columns (a marker says which are live), sorts its
-// columns (std::sort: the rows of R K have some 150 entries) and appends it
+// accumulator over C's columns (a marker says which are live) and appends it
 // to buffers of its own; the ranges are then copied into C in order. Each
 // entry sums its terms in the order of A's row and then B's, so C is the
-// same at any thread count.
-Matrix sparse_product(const Matrix& A, const Matrix& B) {
+// same at any thread count. `Columns::Sorted` sorts each row's columns, as
+// Eigen's look-ups (diagonal(), coeff()) need; the intermediate R K of the
+// Galerkin product is only multiplied again, which needs no order, and its
+// rows are the longest of the set-up (about 90 entries): `Columns::AsFound`
+// keeps them in the order they were first met, and saves their sort.
+enum class Columns { Sorted, AsFound };
+Matrix sparse_product(const Matrix& A, const Matrix& B, Columns order) {
   const auto n = static_cast<int>(A.rows());
   const auto m = static_cast<int>(B.cols());
   const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
@@ -249,7 +253,9 @@ Matrix sparse_product(const Matrix& A, const Matrix& B) {
                                 acc.sum[c] += av[k] * bv[l];
                               }
                             }
-                            std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
+                            if (order == Columns::Sorted) {
+                              std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
+                            }
                             for (std::size_t a = begin; a < columns.size(); ++a) {
                               values.push_back(acc.sum[static_cast<std::size_t>(columns[a])]);
                             }
@@ -305,11 +311,9 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
     // (measured on the still tank's PPE, ppe_solver_benchmark --tank: R (K P)
     // took 10-20 % longer at 1e4 and 1e5 unknowns). Leaving R K's rows
     // unsorted (they are only multiplied again) made the set-up at 1e5
-    // unknowns 25 % faster, but it changes the order of the sums of K_c and
-    // so the round-off, and with it Fig. 5's run (gate_wall.json), whose reach
-    // is marginal (errata E-20), failed at t = 0.464 s instead of reaching
-    // 0.53 s: not taken.
-    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l)), levels_[l].P);
+    // unknowns 25 % faster; it changes the order of the sums of K_c and so
+    // the round-off (errata E-20 has what that did to Fig. 5's run).
+    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l), Columns::AsFound), levels_[l].P, Columns::Sorted);
     // book: end galerkin
     times_.galerkin += seconds_since(t0);
     if (levels_.size() == l + 1) levels_.emplace_back();

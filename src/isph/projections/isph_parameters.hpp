@@ -49,6 +49,9 @@ struct IsphParameters {
   bool no_slip = true;  ///< false: free-slip walls (the viscous term ignores wall and dummy particles)
   TimeStepParameters time;
   std::size_t penetration_limit = 0;  ///< fluid particles allowed inside a solid before failing
+  /// A fluid particle inside a solid: fail the run (the default), or push it
+  /// out through the nearest face (boundaries.hpp, errata E-22).
+  PenetrationResponse penetrated = PenetrationResponse::Fail;
   /// Fluid particles allowed outside the flow domain (not through the
   /// outflow) before the run fails: water lost where it cannot go.
   std::size_t outside_limit = 0;

@@ -42,6 +42,7 @@ struct StepReport {
   PpeReport ppe;
   DensityErrorIndex error;    ///< Eq. (24) at the end of the step
   std::size_t penetrations = 0, outside_domain = 0;
+  std::size_t pushed_out = 0;  ///< fluid particles pushed out of a solid (walls.penetrated = push_out)
   std::size_t removed = 0;    ///< fluid particles that left through the outflow this step
   std::size_t fluid_particles = 0;  ///< fluid particles inside at the end of the step
   /// What bounded dt (weakly_compressible only; an ISPH step is fixed or CFL, §3.6).

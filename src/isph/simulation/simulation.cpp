@@ -141,15 +141,17 @@ StepReport Simulation::step() {
       ws_.flag_free_surface();
     }
   }
+  if (params_.penetrated == PenetrationResponse::PushOut) {  // E-22; nothing moves without a penetration
+    r.pushed_out = push_out_of_solids(s_, map_);
+    if (r.pushed_out > 0) {  // the state at r_{t+1} again, as after the outflow
+      ws_.search_and_density();
+      ws_.flag_free_surface();
+    }
+  }
   r.error = ws_.error_index(r.dt);
   r.penetrations = count_wall_penetrations(s_, map_);
-  const Real margin = ws_.kernel().support_radius();
   for (std::size_t i = 0; i < s_.size(); ++i) {
-    if (s_.kind[i] != ParticleKind::Fluid) continue;
-    if (s_.x[i] < flow_box_.x0 - margin || s_.x[i] > flow_box_.x1 + margin ||
-        s_.y[i] < flow_box_.y0 - margin || s_.y[i] > flow_box_.y1 + margin) {
-      ++r.outside_domain;
-    }
+    if (outside_domain(i)) ++r.outside_domain;
   }
   const FluidInventory now = fluid_inventory(s_);
   r.fluid_particles = now.count;
@@ -223,19 +225,42 @@ void Simulation::check_state(const StepReport& r) const {
         << " kg/m at the start (rounding allows " << mass_tolerance << ")";
     throw RunFailure(FailureKind::MassNotKept, msg.str());
   }
+  // The place: the first such particle, where it is and how fast it goes.
+  auto first_where = [&](auto&& is_one) {
+    std::ostringstream where;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (!is_one(i)) continue;
+      where << std::setprecision(4) << "; the first, fluid particle " << i << ", at (" << s_.x[i] << ", " << s_.y[i]
+            << ") m moving at (" << s_.vx[i] << ", " << s_.vy[i] << ") m/s";
+      break;
+    }
+    return where.str();
+  };
   if (r.outside_domain > params_.outside_limit) {
     std::ostringstream msg;
     msg << "step " << r.step << " (t = " << r.t << " s): " << r.outside_domain
         << " fluid particles have left the domain other than through an outflow (limit "
-        << params_.outside_limit << ")";
+        << params_.outside_limit << ")" << first_where([&](std::size_t i) { return outside_domain(i); });
     throw RunFailure(FailureKind::LeftDomain, msg.str());
   }
   if (r.penetrations > params_.penetration_limit) {
     std::ostringstream msg;
     msg << "step " << r.step << " (t = " << r.t << " s): " << r.penetrations
-        << " fluid particles have penetrated a wall (limit " << params_.penetration_limit << ")";
+        << " fluid particles have penetrated a wall (limit " << params_.penetration_limit << ")"
+        << first_where([&](std::size_t i) { return inside_a_solid(s_, map_, i); })
+        << (params_.penetrated == PenetrationResponse::Fail ? " (walls.penetrated = push_out would move it back)" : "");
     throw RunFailure(FailureKind::WallPenetration, msg.str());
   }
+}
+
+// Above the walls is not outside: the tank is open to the air, and spray
+// thrown higher than its walls (the jet breaking on Fig. 5's end wall
+// throws particles at 3-4 m/s upwards) falls back into it. Past the sides
+// or below the bed, water has gone where it cannot go.
+bool Simulation::outside_domain(std::size_t i) const {
+  if (s_.kind[i] != ParticleKind::Fluid) return false;
+  const Real margin = ws_.kernel().support_radius();
+  return s_.x[i] < flow_box_.x0 - margin || s_.x[i] > flow_box_.x1 + margin || s_.y[i] < flow_box_.y0 - margin;
 }
 
 }  // namespace isph

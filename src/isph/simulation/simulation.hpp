@@ -5,9 +5,12 @@
 time with the projection named in the parameters. After each step it checks
 the state and refuses to go on from a broken one:
 - a NaN or infinite position, velocity or pressure;
-- more fluid particles inside a solid than `penetration_limit`;
-- more fluid particles outside the flow domain, other than through the
-  outflow, than `outside_limit` (water lost where it cannot go);
+- more fluid particles inside a solid than `penetration_limit` (with
+  `penetrated = push_out` such particles are first mirrored back out
+  through the nearest face, and counted: boundaries.hpp, errata E-22);
+- more fluid particles outside the flow domain (past its sides or below
+  its bed; the top is open air), other than through the outflow, than
+  `outside_limit` (water lost where it cannot go);
 - a PPE that is singular or does not converge (from the solver);
 - fluid lost or made: the fluid particles inside plus those removed
   through the outflow must stay the initial count, and their mass the
@@ -21,7 +24,8 @@ caller keeps the last good output (src/scene/run_scene.hpp writes it).
 
 Fluid particles past the outflow (`outflow_x`) are removed after the step
 and counted with their mass; those still outside the flow domain by more
-than the kernel support are counted as `outside_domain`.
+than the kernel support are counted as `outside_domain`; a particle above
+the walls is spray in the air, not outside.
 */
 #pragma once
 
@@ -84,6 +88,8 @@ class Simulation {
 
  private:
   void check_state(const StepReport& r) const;
+  /// A fluid particle more than a kernel support outside the flow's box.
+  [[nodiscard]] bool outside_domain(std::size_t i) const;
 
   ParticleSet s_;
   BoundaryMap map_;
