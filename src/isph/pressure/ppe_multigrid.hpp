@@ -47,7 +47,12 @@ over steps while it still works (poisson_solver.cpp: at most
 `solver.amg_rebuild_steps`, sooner when the iterations grow; on the dam
 break about every third step). Rebuilding every step takes 9-10 iterations
 instead of 12-13 but costs 1.4 times as much in all; so did V(2,2)
-smoothing (9.6 iterations) and a W-cycle (12.0), measured and not taken.
+smoothing (9.6 iterations) and a W-cycle (12.0), measured and not taken;
+so did Gauss-Seidel within fixed blocks of 1024 rows (a forward sweep from
+0 before, a backward one after, the blocks coupled as in Jacobi so that
+every thread count gives the same bits): 9.65 iterations instead of 12.6,
+but the sweeps cost half as much again as the Jacobi steps, and the dam
+break took 1.05 times as long (alternating runs, ab_timing.py).
 On the dam break (5.5e3 unknowns) the run with multigrid takes half the time
 of the one with Jacobi, from 1e4 unknowns on it wins by more, and its
 iteration count stays nearly flat in N.
