@@ -123,5 +123,29 @@ TEST(Sweep, APointRunsOnceAndIsCachedByItsSceneAndExecutable) {
   EXPECT_NE(commands.find(point_dir(out, s.points[1]).string()), std::string::npos);
 }
 
+// Property: a caller that runs some of a sweep's points into the sweep's
+// folder under its own summary name leaves the whole sweep's sweep.json as
+// it was (the stability target runs two points of the speed-accuracy
+// chart's sweep; it used to overwrite the chart's summary with them).
+TEST(Sweep, ASubsetUnderItsOwnSummaryLeavesTheWholeSweepJson) {
+  const fs::path d = fresh("subset");
+  SweepSpec s = load_sweep(sweep_file(d, R"([{"name": "C", "key": "numerics.courant", "values": [0.2, 0.4]}])"));
+  const fs::path out = d / "out";
+  (void)run_sweep(s, out, {});
+  std::ifstream a(out / "sweep.json");
+  const std::string whole((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  s.points.resize(1);
+  SweepOptions o;
+  o.summary = "subset";
+  const nlohmann::json sub = run_sweep(s, out, o);
+  EXPECT_EQ(sub["points"].size(), 1U);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(out / "subset.json"))["points"].size(), 1U);
+  EXPECT_TRUE(fs::exists(out / "subset.csv"));
+  std::ifstream b(out / "sweep.json");
+  const std::string after((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(whole, after);
+  EXPECT_EQ(nlohmann::json::parse(after)["points"].size(), 2U);
+}
+
 }  // namespace
 }  // namespace isph

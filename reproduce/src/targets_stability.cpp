@@ -315,6 +315,7 @@ void gate_wcsph_beside_isph(Context& ctx) {
     SweepOptions one;
     one.jobs = 1;
     one.progress = true;
+    one.summary = "sweep_stability_points";  // not the whole chart's sweep.json
     std::printf("  sweep accuracy_gate.json: %zu points at 3.5 mm, one at a time on one thread\n", spec.points.size());
     std::fflush(stdout);
     const nlohmann::json sw = run_sweep(spec, ctx.out / "sweeps" / spec.name, one);

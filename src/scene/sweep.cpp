@@ -162,7 +162,7 @@ bool point_cached(const fs::path& out, const SweepPoint& p) {
   }
 }
 
-json collect_sweep(const SweepSpec& spec, const fs::path& out) {
+json collect_sweep(const SweepSpec& spec, const fs::path& out, const std::string& summary) {
   json points = json::array();
   std::ostringstream csv;
   csv << "index,id";
@@ -238,8 +238,8 @@ json collect_sweep(const SweepSpec& spec, const fs::path& out) {
   }
   sweep["axes"] = axes;
   fs::create_directories(out);
-  write_atomically(out / "sweep.json", sweep.dump(1) + "\n");
-  write_atomically(out / "sweep.csv", csv.str());
+  write_atomically(out / (summary + ".json"), sweep.dump(1) + "\n");
+  write_atomically(out / (summary + ".csv"), csv.str());
   return sweep;
 }
 
@@ -285,7 +285,7 @@ json run_sweep(const SweepSpec& spec, const fs::path& out, const SweepOptions& o
     for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker, true);
     for (auto& t : pool) t.join();
   }
-  return collect_sweep(spec, out);
+  return collect_sweep(spec, out, options.summary);
 }
 
 std::string sweep_commands(const SweepSpec& spec, const fs::path& out, const std::string& isph) {

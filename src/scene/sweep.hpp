@@ -88,6 +88,10 @@ struct SweepOptions {
   unsigned jobs = 1;       ///< points run at once (each on one OpenMP thread when jobs > 1)
   bool progress = false;   ///< a line on stderr per point
   const volatile std::sig_atomic_t* interrupted = nullptr;
+  /// The stem of the summary files: `sweep` writes sweep.json and sweep.csv.
+  /// A caller that runs only some of the points into the folder of the whole
+  /// sweep names its own, so that it does not overwrite the whole one.
+  std::string summary = "sweep";
 };
 
 /// The directory of a point.
@@ -96,15 +100,16 @@ struct SweepOptions {
 /// Whether a point's run is in `out` from this scene and executable, complete or failed.
 [[nodiscard]] bool point_cached(const std::filesystem::path& out, const SweepPoint& p);
 
-/// Run the points not cached, then write sweep.json and sweep.csv; returns
-/// sweep.json's content. Points are independent: one failing or throwing
+/// Run the points not cached, then write sweep.json and sweep.csv (or the
+/// options' summary stem); returns sweep.json's content. Points are independent: one failing or throwing
 /// does not stop the others (a SceneError at run time is recorded as the
 /// point's status "error").
 nlohmann::json run_sweep(const SweepSpec& spec, const std::filesystem::path& out, const SweepOptions& options);
 
-/// sweep.json and sweep.csv from the points' run.json files as they are
-/// (points not run are "missing").
-nlohmann::json collect_sweep(const SweepSpec& spec, const std::filesystem::path& out);
+/// sweep.json and sweep.csv (or SUMMARY.json, .csv) from the points' run.json
+/// files as they are (points not run are "missing").
+nlohmann::json collect_sweep(const SweepSpec& spec, const std::filesystem::path& out,
+                             const std::string& summary = "sweep");
 
 /// The `isph run` command of each point, one a line.
 [[nodiscard]] std::string sweep_commands(const SweepSpec& spec, const std::filesystem::path& out,
