@@ -76,6 +76,12 @@ class CellLinkedList {
   [[nodiscard]] std::size_t cell_of(std::size_t i) const { return cell_of_[i]; }
   /// All particles in cell order (cell by cell, increasing index within a
   /// cell): the permutation to pass to ParticleSet::permute to sort by cell.
+  /// Measured and not taken for the runs: sorting the fluid particles by
+  /// cell every 10 (50) steps of the dam break (6.5e3 particles; a search,
+  /// density and fresh multigrid set-up after each sort) made it 1.06
+  /// (1.09) times slower, every phase with it (ab_timing.py, 3 alternating
+  /// runs): at this size the lattice's own order, row by row, serves the
+  /// caches as well; the case for sorting is at 1e5-1e6 particles.
   [[nodiscard]] const std::vector<Index>& cell_order() const { return sorted_; }
   /// Particles filed under a cell (flat index), in increasing index order.
   [[nodiscard]] std::span<const Index> particles_in_cell(std::size_t cell) const {
