@@ -35,7 +35,7 @@ struct TankState {
 
   TankState(unsigned seed, Real jitter, Real dt = 1e-3) {
     // The tests compare solves "to solver tolerance" (Sec. 5's identities):
-    // tighter than the production default of 1e-4.
+    // tighter than the production default of 1e-5.
     params.ppe.tolerance = 1e-9;
     // The unknowns alone as rows (the multigrid's stable numbering adds the
     // surface particles as identity rows; tests/ppe_multigrid_test.cpp).

@@ -479,13 +479,13 @@ void fig5(Context& ctx) {
   ctx.book->record("fig5", "atmospheric", atmospheric);
   if (r.outcome.status != RunOutcome::Status::Completed) ctx.book->remark("fig5", "The run stopped: " + r.outcome.message);
   // The reach under changes of round-off only: the same run with the PPE
-  // solved to 1e-5 and 1e-6 instead of 1e-4, and by BiCGSTAB instead of
+  // solved to 1e-4 and 1e-6 instead of 1e-5, and by BiCGSTAB instead of
   // GMRES (the surface moves by less than 1e-5 m between them on the gate,
   // Performance). At the paper's fixed 1 ms two of these four runs stopped
   // before 0.53 s (E-23); a reach that is the flow's, not the rounding's,
   // is reached by all.
   const std::vector<std::pair<std::string, std::vector<std::string>>> perturbed{
-      {"gate_wall_tol1e-5", {"solver.tolerance=1e-5"}},
+      {"gate_wall_tol1e-4", {"solver.tolerance=1e-4"}},
       {"gate_wall_tol1e-6", {"solver.tolerance=1e-6"}},
       {"gate_wall_bicgstab", {"solver.krylov=bicgstab"}}};
   int reaching = 0;

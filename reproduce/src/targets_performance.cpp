@@ -18,7 +18,7 @@ target is written beside the numbers.
 1. *The dam break of Koshizuka & Oka (1996)*, ko_dam_break.json: a 1 m x 2 m
    column in a 4 m closed tank, dx = 0.02 m, C = 0.4, to 0.5 s: the
    benchmark peers publish. Run with the defaults (GMRES + multigrid to a
-   relative residual of 1e-4), with the defaults before GMRES (BiCGSTAB +
+   relative residual of 1e-5), with the defaults before GMRES (BiCGSTAB +
    multigrid to 1e-6, in the same target so that their ratio shares a
    machine and a load) and with BiCGSTAB + Jacobi to 1e-6: wall time
    (run.json, as Table 1), steps,
@@ -41,7 +41,7 @@ target is written beside the numbers.
    (profile_rms_difference, the measure of Table 2), the relative difference
    of the mean discharge under the gate over the last 0.04 s, the largest
    interior E_d (continuity), the mean PPE iterations per step, and the wall
-   time. The default tolerance (1e-4, poisson_solver.hpp) is read off this
+   time. The default tolerance (1e-5, poisson_solver.hpp) is read off this
    study. OUT/performance/tolerance.csv (gmres), tolerance_bicgstab.csv.
 4. *Two threads*, the dam break with the defaults at 1 and 2 OpenMP
    threads, then both again while a thread of this program keeps a core
@@ -135,7 +135,7 @@ void dam_break(Context& ctx) {
   // overrides come first, the coarse spacing after them wins.
   const std::vector<std::string> quick_spacing =
       ctx.quick ? std::vector<std::string>{"numerics.dx=0.05"} : std::vector<std::string>{};
-  // amg: the defaults (GMRES + multigrid at 1e-4); previous: the defaults
+  // amg: the defaults (GMRES + multigrid at 1e-5); previous: the defaults
   // before GMRES (BiCGSTAB + multigrid at 1e-6), measured in the same run so
   // that the ratio of the two is not a comparison across machines or loads;
   // jacobi: BiCGSTAB + the diagonal at 1e-6.
@@ -187,7 +187,7 @@ void dam_break(Context& ctx) {
   }
   remark << "Dam break (Koshizuka & Oka, ko_dam_break.json" << (ctx.quick ? ", quick: dx = 0.05 m" : "")
          << ") on one thread, wall time to 0.5 s including its outputs: " << fixed(wall[0], 2)
-         << " s with the defaults (gmres + amg, 1e-4), " << fixed(wall[1], 2)
+         << " s with the defaults (gmres + amg, 1e-5), " << fixed(wall[1], 2)
          << " s with the previous defaults (bicgstab + amg, 1e-6: the defaults take "
          << fixed(wall[0] / wall[1], 2) << " of its time, in the same run), " << fixed(wall[2], 2)
          << " s with bicgstab + jacobi at 1e-6; beside SPlisHSPlasH DFSPH " << kDfsphSeconds

@@ -138,9 +138,9 @@ const std::vector<Key>& keys() {
       {"solver.gmres_restart", 20, "-", Kind::Integer,
        "gmres: basis vectors kept before a restart (memory: 2 x this many vectors of the unknowns)", {1, 1000}},
       {"solver.preconditioner", "amg", "-", Kind::Text, "Krylov preconditioner: jacobi, ilut (bicgstab only) or amg (smoothed-aggregation multigrid)"},
-      {"solver.tolerance", 1e-4, "-", Kind::Positive,
-       "relative residual |b - A P| / |b| at which the PPE solve stops (1e-4 moves the gate's surface by 7e-6 m and its "
-       "discharge by 1e-6 against 1e-10; errata E-20)",
+      {"solver.tolerance", 1e-5, "-", Kind::Positive,
+       "relative residual |b - A P| / |b| at which the PPE solve stops (1e-5 moves the gate's surface by 4e-7 m and its "
+       "discharge by 5e-8 against 1e-10; errata E-20)",
        {0, 0.1}},  // above 0.1 the pressure is not solved at all
       {"solver.max_iterations", 2000, "-", Kind::Integer, "iteration limit of the PPE solve", {1, 1e7}},
       {"solver.amg_rebuild_steps", 10, "-", Kind::Integer,

@@ -27,12 +27,12 @@ substitution and Eq. (28)'s 1/rho_i^2 break the symmetry), so we solve with
 a Krylov method for non-symmetric systems (`solver.krylov`, ppe_krylov.hpp):
 restarted GMRES by default (one preconditioner application an iteration),
 or BiCGSTAB (two), warm-started from the previous pressure, to a relative
-residual of 1e-4 (`solver.tolerance`; errata E-20 says what it moves), with
+residual of 1e-5 (`solver.tolerance`; errata E-20 says what it moves), with
 a preconditioner chosen by name (`solver.preconditioner`):
 - `amg`, the default: smoothed-aggregation multigrid (ppe_multigrid.hpp),
   whose iteration count does not grow with N (BiCGSTAB: 6-9 from 2e3 to
-  1e5 unknowns on the still tank, where Jacobi needs 72-490; GMRES to 1e-4:
-  8-11 on the gate and the dam break, one cycle an iteration). Its set-up is reused over steps, so the rows
+  1e5 unknowns on the still tank, where Jacobi needs 72-490; GMRES to 1e-5:
+  10-13 on the gate and the dam break, one cycle an iteration). Its set-up is reused over steps, so the rows
   must keep their order from one step to the next: with `amg` every
   non-dummy particle has a row, a surface particle's the identity row
   P_i = 0, b_i = 0 (decoupled: no interior row has its column), which leaves
@@ -110,14 +110,15 @@ struct PpeParameters {
   PpePreconditioner preconditioner = PpePreconditioner::Multigrid;
   PpeKrylov krylov = PpeKrylov::Gmres;
   int gmres_restart = 20;  ///< gmres: basis vectors before a restart
-  /// Relative residual |b - A P| / |b| at which the solve stops: 1e-4,
+  /// Relative residual |b - A P| / |b| at which the solve stops: 1e-5,
   /// chosen from the tolerance study (REPORT.md, Performance; errata E-20):
-  /// on the gate of Table 2 it moves the surface at 0.14 s by 7e-6 m and the
-  /// discharge by 1e-6 (relative) against 1e-10, and E_d not in its third
-  /// digit; 1e-3 moves the discharge by 0.2-0.9 %. (1e-5 was the default
-  /// while Fig. 5's run at the paper's fixed step was marginal: E-23.) Tests
-  /// of an identity "to solver tolerance" set 1e-9 themselves.
-  Real tolerance = 1e-4;
+  /// on the gate of Table 2 it moves the surface at 0.14 s by 4e-7 m and the
+  /// discharge by 5e-8 (relative) against 1e-10, and E_d not in its fourth
+  /// digit; 1e-3 moves the discharge by 0.2-0.9 %. 1e-4 would move nothing
+  /// Table 2 reports either, but with GMRES it ends Fig. 5's marginal run at
+  /// 0.425 s (errata E-20). Tests of an identity "to solver tolerance" set
+  /// 1e-9 themselves.
+  Real tolerance = 1e-5;
   int max_iterations = 2000;
   /// amg: the multigrid set-up of one step is reused for at most this many
   /// solves (fewer if the iterations grow, poisson_solver.cpp).
