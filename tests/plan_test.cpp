@@ -56,6 +56,24 @@ TEST(Plan, AnotherGeometryIsNamedAsAnExtrapolation) {
   EXPECT_EQ(p.differences[0], "gate.opening = 0.03 (measured: 0.035)");
 }
 
+// Property: a scene that sets a method key the chosen point does not set
+// (here particle shifting) is told so: the printed run would keep it, and
+// the point's error is not that run's. A key the point sets is not named.
+TEST(Plan, AMethodKeyThePlanDoesNotSetIsNamed) {
+  const Plan p = plan_from_chart(
+      load_scene(kGate, {"accuracy.surface_rms=0.0025", "shifting.method=lind_2012", "solver.tolerance=1e-6"}),
+      chart(), "chart.json");
+  EXPECT_EQ(p.method, "c");  // sets solver.tolerance, not shifting.method
+  ASSERT_EQ(p.differences.size(), 1U);
+  EXPECT_EQ(p.differences[0],
+            "shifting.method = \"lind_2012\" (measured: \"none\"; the plan does not set it, so the run keeps it)");
+  const Plan b = plan_from_chart(load_scene(kGate, {"accuracy.surface_rms=0.005", "solver.tolerance=1e-6"}), chart(),
+                                 "chart.json");
+  EXPECT_EQ(b.method, "a");  // sets only numerics.dx: the tolerance stays the scene's
+  ASSERT_EQ(b.differences.size(), 1U);
+  EXPECT_NE(b.differences[0].find("solver.tolerance"), std::string::npos);
+}
+
 TEST(Plan, RefusesNamingTheTargetOrTheChart) {
   EXPECT_NE(refusal(load_scene(kGate, {}), chart()).find("accuracy.surface_rms: the scene states no accuracy target"),
             std::string::npos);

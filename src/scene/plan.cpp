@@ -68,6 +68,26 @@ Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std:
   }
   plan.method = (*best)["method"];
   plan.overrides = (*best)["overrides"].get<std::vector<std::string>>();
+  // The configuration keys (method, shifting, scheme, solver, numerics) are
+  // the plan's to set; one the asked scene sets otherwise than the measured
+  // scene, and the plan's point does not set, would stay in the run the
+  // plan prints: then the point's error and cost are not that run's.
+  for (const auto& [key, value] : chart["scene_values"].items()) {
+    const bool configuration = key.rfind("method.", 0) == 0 || key.rfind("shifting.", 0) == 0 ||
+                               key.rfind("wcsph.", 0) == 0 || key.rfind("solver.", 0) == 0 ||
+                               key.rfind("numerics.", 0) == 0;
+    if (!configuration || key == "numerics.output_times" || !scene.values.contains(key)) continue;
+    bool set_by_plan = false;
+    for (const std::string& o : plan.overrides) set_by_plan = set_by_plan || o.rfind(key + "=", 0) == 0;
+    // numerics.dt follows from numerics.courant where the point sets that.
+    if (key == "numerics.dt") {
+      for (const std::string& o : plan.overrides) set_by_plan = set_by_plan || o.rfind("numerics.courant=", 0) == 0;
+    }
+    if (!set_by_plan && scene.values.at(key) != value) {
+      plan.differences.push_back(key + " = " + scene.values.at(key).dump() + " (measured: " + value.dump() +
+                                 "; the plan does not set it, so the run keeps it)");
+    }
+  }
   plan.dx = (*best)["dx"];
   plan.wall_s = (*best)["wall_s"];
   plan.us_per_particle_step = number_or_nan(*best, "us_per_particle_step");

@@ -40,7 +40,9 @@ struct Plan {
   std::vector<std::string> overrides;  ///< --set arguments that make it from the chart's scene
   double dx = 0, wall_s = 0, us_per_particle_step = 0, rms = 0;
   double target = 0;                   ///< accuracy.surface_rms [m]
-  std::vector<std::string> differences;  ///< keys where the asked scene differs from the chart's
+  /// Keys where the asked scene differs from the chart's: those that shape
+  /// the flow, and the configuration keys the chosen point does not set.
+  std::vector<std::string> differences;
   std::string machine;
   std::size_t met = 0, measured = 0;   ///< points that met the target, of all
 };
