@@ -249,6 +249,10 @@ TEST(CommandLine, UnstableRunFailsWithExitCode3) {
   EXPECT_EQ(run_json["status"], "failed");
   EXPECT_TRUE(run_json["failure"].is_string());  // named (failure_detectors.hpp)
   EXPECT_FALSE(fs::exists(dir / "particles_0000.vtp.tmp"));
+  // The state where the failure was found, to look at, and in the series.
+  EXPECT_NE(read(dir / "particles_failed.vtp").find("</VTKFile>"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "particles_failed.csv"));
+  EXPECT_NE(read(dir / "particles.pvd").find("particles_failed.vtp"), std::string::npos);
 }
 
 // Property: a measured failure detector records its first trip by name and

@@ -492,7 +492,7 @@ void fig5(Context& ctx) {
   std::string reaches;
   for (const auto& [name, overrides] : perturbed) {
     const Run& p = ctx.run(name, "gate_wall.json", overrides);
-    reaching += p.outcome.simulated_time > 0.525 ? 1 : 0;
+    reaching += p.outcome.status == RunOutcome::Status::Completed ? 1 : 0;
     std::ostringstream o;
     o << (reaches.empty() ? "" : "; ") << overrides.front() << ": " << std::setprecision(3)
       << p.outcome.simulated_time << " s" << (p.outcome.message.empty() ? "" : " (" + p.outcome.message + ")");

@@ -88,7 +88,8 @@ class Simulation {
 
  private:
   void check_state(const StepReport& r) const;
-  /// A fluid particle more than a kernel support outside the flow's box.
+  /// A fluid particle more than a kernel support past the sides or below the
+  /// bed of the flow's box (above it is open air: not outside).
   [[nodiscard]] bool outside_domain(std::size_t i) const;
 
   ParticleSet s_;
