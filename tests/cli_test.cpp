@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -194,6 +195,75 @@ TEST(CommandLine, ShortGateRunWritesValidOutputs) {
   }
   EXPECT_EQ(rows, 20);
   EXPECT_NE(read(dir / "surface_0002.csv").find("\n# free-surface"), std::string::npos);
+}
+
+// Property: the outputs are written at the output times, not at the step
+// nearest them, and without changing the steps (io/output.hpp,
+// state_within_step): a step of 0.7 ms does not divide the 10 ms between
+// outputs, yet the surfaces and particles are "at t = 0.01" and "0.02 s",
+// every step is 0.7 ms, the run ends at the first step past the end time,
+// and each particle written at 0.01 s lies on the straight line between its
+// positions at the two ends of the step that passed 0.01 s (those the run
+// writes with the same step, ending at 0.0098 and 0.0105 s: outputs there).
+TEST(CommandLine, OutputsAreAtTheirTimesWhenTheStepDoesNotDivideThem) {
+  const fs::path dir = fresh_dir("output_times");
+  const fs::path ends = fresh_dir("output_times_ends");
+  const std::string coarse_07 = kCoarse + " --set numerics.dt=0.0007 --quiet";
+  ASSERT_EQ(run("run " + scene("gate.json") + " --out " + dir.string() + coarse_07).code, 0);
+  ASSERT_EQ(run("run " + scene("gate.json") + " --out " + ends.string() + coarse_07 +
+                " --set numerics.output_times=[0,0.0098,0.0105]").code, 0);
+  const auto time_of = [](const std::string& text) {
+    const std::size_t at = text.find(" at t = ");
+    return at == std::string::npos ? NAN : std::stod(text.substr(at + 8));
+  };
+  EXPECT_NEAR(time_of(read(dir / "surface_0001.csv")), 0.01, 1e-12);  // printed to 9 digits
+  EXPECT_NEAR(time_of(read(dir / "surface_0002.csv")), 0.02, 1e-12);
+  EXPECT_NEAR(time_of(read(ends / "surface_0001.csv")), 0.0098, 1e-12);  // step 14 ends there: no interpolation
+  std::istringstream steps(read(dir / "steps.csv"));
+  std::string line;
+  std::getline(steps, line);
+  std::size_t rows = 0;
+  double t_last = 0;
+  while (std::getline(steps, line)) {
+    std::istringstream ls(line);
+    std::string step, t, dt;
+    std::getline(ls, step, ',');
+    std::getline(ls, t, ',');
+    std::getline(ls, dt, ',');
+    t_last = std::stod(t);
+    EXPECT_NEAR(std::stod(dt), 0.7e-3, 1e-15) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 29U);  // 29 x 0.7 ms = 20.3 ms, the first step at or past 20 ms
+  EXPECT_NEAR(t_last, 0.0203, 1e-12);
+  // Positions: rows "x,y,vx,vy,p,rho,kind,free_surface" after two comments and the header.
+  const auto positions = [](const std::string& text) {
+    std::istringstream csv(text);
+    std::string row;
+    for (int k = 0; k < 3; ++k) std::getline(csv, row);
+    std::vector<std::pair<double, double>> xy;
+    while (std::getline(csv, row)) {
+      std::istringstream r(row);
+      std::string x, y;
+      std::getline(r, x, ',');
+      std::getline(r, y, ',');
+      xy.emplace_back(std::stod(x), std::stod(y));
+    }
+    return xy;
+  };
+  const auto mid = positions(read(dir / "particles_0001.csv"));
+  const auto a = positions(read(ends / "particles_0001.csv")), b = positions(read(ends / "particles_0002.csv"));
+  ASSERT_EQ(mid.size(), a.size());
+  ASSERT_EQ(mid.size(), b.size());
+  const double theta = (0.01 - 0.0098) / 0.0007;  // 2/7 of the way
+  double moved = 0;
+  for (std::size_t i = 0; i < mid.size(); ++i) {
+    // The CSV prints 9 significant digits: 1e-9 m is its rounding.
+    EXPECT_NEAR(mid[i].first, a[i].first + theta * (b[i].first - a[i].first), 2e-9) << i;
+    EXPECT_NEAR(mid[i].second, a[i].second + theta * (b[i].second - a[i].second), 2e-9) << i;
+    moved = std::max(moved, std::abs(b[i].second - a[i].second));
+  }
+  EXPECT_GT(moved, 1e-6);  // the step moved particles: the check is not of a state at rest
 }
 
 // Property: particles that leave through the outflow are removed and

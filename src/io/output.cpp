@@ -5,9 +5,37 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 namespace isph {
+
+void StepStart::take(const ParticleSet& s, double time) {
+  t = time;
+  x = s.x;
+  y = s.y;
+  vx = s.vx;
+  vy = s.vy;
+}
+
+ParticleSet state_within_step(const StepStart& start, const ParticleSet& end, double t_end, double t) {
+  if (start.x.size() != end.size()) {
+    throw std::invalid_argument("state_within_step: the particles changed in the step (outflow)");
+  }
+  if (!(t >= start.t && t <= t_end && t_end > start.t)) {
+    throw std::invalid_argument("state_within_step: t = " + std::to_string(t) + " s is outside the step from " +
+                                std::to_string(start.t) + " to " + std::to_string(t_end) + " s");
+  }
+  const double theta = (t - start.t) / (t_end - start.t);
+  ParticleSet s = end;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.x[i] = start.x[i] + theta * (end.x[i] - start.x[i]);
+    s.y[i] = start.y[i] + theta * (end.y[i] - start.y[i]);
+    s.vx[i] = start.vx[i] + theta * (end.vx[i] - start.vx[i]);
+    s.vy[i] = start.vy[i] + theta * (end.vy[i] - start.vy[i]);
+  }
+  return s;
+}
 
 void write_atomically(const std::filesystem::path& path, const std::string& content) {
   std::filesystem::path tmp = path;

@@ -19,6 +19,28 @@ a half-written file, only complete earlier ones.
 
 namespace isph {
 
+/// The positions and velocities of the particles at the start of a step,
+/// kept so that an output time inside the step can be written at that time.
+struct StepStart {
+  double t = 0;
+  std::vector<Real> x, y, vx, vy;
+  void take(const ParticleSet& s, double time);
+};
+
+/// The state written for an output time t that a step passes, t_start < t <=
+/// t_end: each particle at the point of the straight line from its position
+/// at the start of the step to its position at the end that is as far along
+/// as t is along the step, its velocity interpolated alike; pressure,
+/// density and the free-surface flags are those of the step (they are not
+/// defined in between). The step itself is not changed: an output is an
+/// observation, and asking for another never changes a run (a run whose
+/// steps were shortened to land on the output times would diverge from the
+/// same run with other outputs, and a marginal run, Fig. 5's, can then fail
+/// where the other reaches its end: errata E-24). Requires the same particles
+/// at both ends (no outflow, no push-out in the step); throws
+/// std::invalid_argument otherwise, or if t is outside the step.
+[[nodiscard]] ParticleSet state_within_step(const StepStart& start, const ParticleSet& end, double t_end, double t);
+
 /// Write `content` to `path` through a temporary file and a rename.
 /// Throws std::runtime_error naming the path on failure.
 void write_atomically(const std::filesystem::path& path, const std::string& content);

@@ -145,33 +145,38 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
                                  (overrides.empty() ? "" : " with the overrides in run.json") +
                                  "), resolved scene fnv1a64 " + hex64(scene_hash(p.scene)) + "; isph-gate " +
                                  suite_version() + " (git " + suite_git_revision() + ")";
-  auto write_output = [&](const std::string& tag) {
+  auto write_state = [&](const std::string& tag, const ParticleSet& state, double time) {
     const std::string name = "particles_" + tag + ".vtp";
-    write_atomically(dir / name, vtk_polydata(sim.particles(), sim.time(), provenance));
-    write_atomically(dir / ("particles_" + tag + ".csv"), particles_csv(sim.particles(), sim.time(), provenance));
-    series.emplace_back(sim.time(), name);
+    write_atomically(dir / name, vtk_polydata(state, time, provenance));
+    write_atomically(dir / ("particles_" + tag + ".csv"), particles_csv(state, time, provenance));
+    series.emplace_back(time, name);
     write_atomically(dir / "particles.pvd", pvd_series(series));
     const SurfaceProfile profile = free_surface_profile(
-        sim.particles(), sim.workspace().kernel(), rho0, dx,
+        state, sim.workspace().kernel(), rho0, dx,
         setup.stations.bed_end, p.scene.number("output.station_spacing"), setup.solid_x_ranges);
-    write_atomically(dir / ("surface_" + tag + ".csv"), surface_csv(profile, sim.time(), provenance));
+    write_atomically(dir / ("surface_" + tag + ".csv"), surface_csv(profile, time, provenance));
   };
+  auto write_output = [&](const std::string& tag) { write_state(tag, sim.particles(), sim.time()); };
   auto tag_of = [](std::size_t k) {
     char buf[24];  // room for any size_t: no truncation warning
     std::snprintf(buf, sizeof buf, "%04zu", k);
     return std::string(buf);
   };
-  // Half a step: how early an output time or the end may be reached. The
-  // explicit scheme's steps are far below numerics.dt: half its acoustic
-  // step at rest, else its outputs would come up to dt_fixed / 2 early.
-  double half_step = 0.5 * setup.params.time.dt_fixed;
+  // An output time is due once a step reaches it, to the rounding of a sum
+  // of steps (a millionth of the largest step the run can take: the
+  // explicit scheme's is its acoustic step at rest, far below numerics.dt).
+  // The step that passes it is not shortened: the output is written at its
+  // time from the step's two ends (state_within_step, io/output.hpp).
+  double largest_step = setup.params.time.dt_fixed;
   if (setup.params.scheme == Scheme::WeaklyCompressible) {
     const WcsphParameters& w = sim.parameters().wcsph;
-    half_step = std::min(half_step, 0.5 * w.acoustic_courant * setup.params.h() / w.resolved_sound_speed);
+    largest_step = std::min(largest_step, w.acoustic_courant * setup.params.h() / w.resolved_sound_speed);
   }
+  const double slack = 1e-6 * largest_step;
   auto due = [&](double t) {
-    return next_output < setup.output_times.size() && t >= setup.output_times[next_output] - half_step;
+    return next_output < setup.output_times.size() && t >= setup.output_times[next_output] - slack;
   };
+  StepStart before;  // the state at the start of the step, for the outputs inside it
   std::ofstream steps;
   if (resumed) {
     sim.restore(std::move(resumed->simulation));
@@ -209,12 +214,13 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
   if (!resumed) write_checkpoint();  // step 0: a run stopped before its first output resumes from here
   RunOutcome out;
   try {
-    while (sim.time() < setup.end_time - half_step) {
+    while (sim.time() < setup.end_time - slack) {
       if (sim.steps() >= max_steps) {
         throw RunFailure(FailureKind::StepLimit, "step " + std::to_string(sim.steps()) + " (t = " + std::to_string(sim.time()) +
                          " s): run.max_steps = " + std::to_string(max_steps) +
                          " reached before numerics.end_time (the CFL step shrank)");
       }
+      before.take(sim.particles(), sim.time());
       const StepReport r = sim.step();
       total += r.timings;
       for (std::size_t k = 0; k < kMeasuredFailures.size(); ++k) {
@@ -229,7 +235,17 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
       steps << row << std::flush;
       progress.steps_csv_bytes += row.size();
       if (due(sim.time())) {
-        while (due(sim.time())) write_output(tag_of(next_output++));
+        while (due(sim.time())) {
+          // Passed by more than rounding: the state at the output time, on
+          // the step's path; if the step moved particles otherwise (outflow,
+          // push-out), its end, as close as the run came.
+          const double t_out = setup.output_times[next_output];
+          if (sim.time() - t_out > slack && r.removed == 0 && r.pushed_out == 0) {
+            write_state(tag_of(next_output++), state_within_step(before, sim.particles(), sim.time(), t_out), t_out);
+          } else {
+            write_output(tag_of(next_output++));
+          }
+        }
         write_checkpoint();
       }
       const auto now = std::chrono::steady_clock::now();
