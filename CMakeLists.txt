@@ -46,12 +46,6 @@ endif()
 
 enable_testing()
 
-# The git revision a build reports (run.json, REPORT.md).
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE ISPH_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ISPH_GIT_REVISION)
-  set(ISPH_GIT_REVISION "unknown")
-endif()
 add_subdirectory(src)
 add_subdirectory(tests)
 add_subdirectory(verification)

@@ -62,7 +62,17 @@ add_library(isph_scene scene/scene.cpp scene/run_scene.cpp scene/checkpoint.cpp 
 target_include_directories(isph_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isph_scene PUBLIC isph nlohmann_json::nlohmann_json PRIVATE isph_flags)
 set_source_files_properties(scene/run_scene.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ISPH_VERSION=\"${PROJECT_VERSION}\";ISPH_GIT_REVISION=\"${ISPH_GIT_REVISION}\"")
+  "ISPH_VERSION=\"${PROJECT_VERSION}\"")
+# The revision a run reports (run.json, every output file's provenance),
+# read at each build: src/git_revision.cmake.
+set(ISPH_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(isph_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${ISPH_GENERATED_DIR}/isph_git_revision.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_revision.cmake
+  BYPRODUCTS ${ISPH_GENERATED_DIR}/isph_git_revision.hpp
+  COMMENT "" VERBATIM)
+add_dependencies(isph_scene isph_git_revision)
+target_include_directories(isph_scene PRIVATE ${ISPH_GENERATED_DIR})
 
 # The command line.
 add_executable(isph_cli cli/isph.cpp)

@@ -58,6 +58,24 @@ const std::string kCoarse =
     " --set numerics.end_time=0.02 --set numerics.output_times=[0,0.01,0.02] --set output.station_spacing=0.007";
 
 // Property: every shipped scene loads, and `isph info` reports its particles.
+// Property: the binary names the revision of the tree it was built from
+// (every output file's provenance and run.json carry it): read at each
+// build, not when cmake configured the build directory (src/git_revision.cmake).
+// A commit made after the build fails it until the next build; without git
+// (an unpacked archive) there is nothing to compare with.
+TEST(CommandLine, VersionNamesTheRevisionItWasBuiltFrom) {
+  FILE* pipe = popen(("git -C " + kRoot.string() + " rev-parse --short HEAD 2>/dev/null").c_str(), "r");
+  char buf[64] = {0};
+  const bool read_it = pipe != nullptr && fgets(buf, sizeof buf, pipe) != nullptr;
+  if (pipe != nullptr) pclose(pipe);
+  std::string head(buf);
+  while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
+  if (!read_it || head.empty()) GTEST_SKIP() << "no git revision for " << kRoot;
+  const Result r = run("--version");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("(git " + head + ")"), std::string::npos) << r.output << " vs HEAD " << head;
+}
+
 TEST(CommandLine, EveryShippedSceneLoads) {
   for (const char* name : {"gate.json", "orifice.json", "gate_wall.json", "dam_break.json", "hydrostatic_tank.json"}) {
     const Result r = run("info " + scene(name));

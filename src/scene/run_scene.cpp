@@ -20,9 +20,7 @@
 #ifndef ISPH_VERSION
 #define ISPH_VERSION "unknown"
 #endif
-#ifndef ISPH_GIT_REVISION
-#define ISPH_GIT_REVISION "unknown"
-#endif
+#include "isph_git_revision.hpp"  // generated at each build: src/git_revision.cmake
 
 namespace fs = std::filesystem;
 
