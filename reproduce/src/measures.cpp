@@ -77,12 +77,15 @@ JetReading jet_reading(const Fluid& f, double level, double x_down, double openi
   return r;
 }
 
-std::string finest_physical_gate_reference(const fs::path& vof) {
-  for (const char* name : {"gate_physical_0.625mm", "gate_physical_1.25mm", "gate_physical_2.5mm"}) {
+std::string finest_physical_reference(const fs::path& vof, const std::string& scene) {
+  for (const char* mesh : {"0.625mm", "1.25mm", "2.5mm"}) {
+    const std::string name = scene + "_physical_" + mesh;
     if (fs::exists(vof_reference_surface(vof, name, 0.14))) return name;
   }
-  throw std::runtime_error(vof.string() + ": no gate_physical_* VOF reference");
+  throw std::runtime_error(vof.string() + ": no " + scene + "_physical_* VOF reference");
 }
+
+std::string finest_physical_gate_reference(const fs::path& vof) { return finest_physical_reference(vof, "gate"); }
 
 fs::path vof_reference_surface(const fs::path& vof, const std::string& name, double t) {
   char b[32];

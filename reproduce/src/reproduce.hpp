@@ -83,6 +83,8 @@ struct JetReading {
 /// (ctx.vof / gate_physical_*: 0.625, 1.25, then 2.5 mm), its folder name;
 /// throws if none is there.
 [[nodiscard]] std::string finest_physical_gate_reference(const fs::path& vof);
+/// The same for a scene ("gate", "orifice"): SCENE_physical_<finest mesh>.
+[[nodiscard]] std::string finest_physical_reference(const fs::path& vof, const std::string& scene);
 /// A VOF reference's surface at time t (surface_t<t>.csv, as the extractor names it).
 [[nodiscard]] fs::path vof_reference_surface(const fs::path& vof, const std::string& name, double t);
 

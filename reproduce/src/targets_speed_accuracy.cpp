@@ -419,10 +419,13 @@ std::vector<Point> step_chart(Context& ctx, const fs::path& dir, const std::stri
   return points;
 }
 
-// 3. The orifice of Fig. 10 against its VOF (accuracy_orifice.json).
+// 3. The orifice of Fig. 10 against its VOF (accuracy_orifice.json): the
+// VOF of the physical orifice, and, as a diagnostic, the one of the 3.5 mm
+// lattice's geometry that Fig. 10 is compared with (errata E-18).
 void orifice_chart(Context& ctx, const fs::path& dir) {
   const fs::path sweeps = ctx.scenes.parent_path() / "sweeps";
-  const std::string ref = "orifice_1.25mm";
+  const std::string ref = finest_physical_reference(ctx.vof, "orifice");
+  const std::string lattice_ref = "orifice_1.25mm";
   const std::vector<double> times = {0.14};
   SweepSpec spec = load_sweep(sweeps / "accuracy_orifice.json");
   if (ctx.quick) {
@@ -435,34 +438,44 @@ void orifice_chart(Context& ctx, const fs::path& dir) {
   const nlohmann::json sweep = run_alone(spec, ctx.out);
   const fs::path sweep_dir = ctx.out / "sweeps" / spec.name;
   std::vector<Point> points;
+  std::vector<double> lattice_rms;
   std::vector<std::vector<double>> rows;
   std::vector<std::pair<double, double>> fit;
   for (std::size_t k = 0; k < spec.points.size(); ++k) {
     Point p =
         measure(sweep["points"][k], sweep_dir, times, [&](double t) { return vof_reference_surface(ctx.vof, ref, t); });
-    rows.push_back({p.dx, p.particles, p.steps, p.wall, p.us, p.completed ? 1.0 : 0.0, p.mean_rms});
+    const Point against_lattice = measure(sweep["points"][k], sweep_dir, times,
+                                          [&](double t) { return vof_reference_surface(ctx.vof, lattice_ref, t); });
+    lattice_rms.push_back(against_lattice.mean_rms);
+    rows.push_back({p.dx, p.particles, p.steps, p.wall, p.us, p.completed ? 1.0 : 0.0, p.mean_rms,
+                    against_lattice.mean_rms});
     fit.emplace_back(p.dx, p.mean_rms);
     points.push_back(std::move(p));
   }
   const std::string setting = "1 OpenMP thread, one point at a time; " + ctx.machine + "; " + sweep_load_range(sweep);
   write_csv(dir / "orifice.csv", "orifice (Fig. 10), projection 1, C = 0.41: surface RMS at 0.14 s against " + ref +
-                                     " (VOF of the 3.5 mm lattice geometry, errata E-18); " + setting,
-            {"dx", "particles", "steps", "wall_s", "us_per_particle_step", "completed", "rms_0.14"}, rows);
+                                     " (VOF of the physical geometry) and against " + lattice_ref +
+                                     " (of the 3.5 mm lattice geometry, errata E-18); " + setting,
+            {"dx", "particles", "steps", "wall_s", "us_per_particle_step", "completed", "rms_0.14", "rms_0.14_lattice_vof"},
+            rows);
   const double order = fitted_order(fit);
   ctx.book->record("speed_accuracy", "orifice_p1_rms_3.5mm_mm", points.empty() ? NAN : 1000 * points.front().mean_rms);
   ctx.book->record("speed_accuracy", "orifice_p1_rms_finest_mm", points.empty() ? NAN : 1000 * points.back().mean_rms);
   ctx.book->record("speed_accuracy", "orifice_p1_order", order);
+  ctx.book->record("speed_accuracy", "orifice_p1_lattice_vof_rms_3.5mm_mm",
+                   lattice_rms.empty() ? NAN : 1000 * lattice_rms.front());
   std::ostringstream r;
   r << "The orifice (Fig. 10; accuracy_orifice.json, projection 1 as the paper has it, C = 0.41; " << setting
-    << "): surface RMS at 0.14 s against " << ref << ":";
+    << "): surface RMS at 0.14 s against " << ref << " (the physical orifice: edges at 0.055 and 0.100 m, water "
+    << "to 0.15 m):";
   for (const Point& p : points) r << ' ' << p.dx_label << ' ' << outcome(p) << " (" << fixed(p.wall, 2) << " s),";
   r.seekp(-1, std::ios::cur);
-  r << "; fitted order p = " << fixed(order, 2) << " over " << points.size() << " spacings. A limitation: " << ref
-    << " is not of the physical geometry but of the lattice of dx = 3.5 mm (`fill surface`, errata E-18: the "
-       "orifice's edges at 0.056 and 0.1015 m instead of 0.055 and 0.100 m, the tank 4 mm longer, the water 2.2 mm "
-       "higher at t = 0), so at 3.5 mm the run and the reference share their geometry and at finer dx they do not: "
-       "the error cannot vanish against it, and the order is not one of convergence to the flow the paper "
-       "describes (a VOF of the physical orifice, vof_case --geometry physical, is not committed).";
+  r << "; fitted order p = " << fixed(order, 2) << " over " << points.size() << " spacings. Against " << lattice_ref
+    << ", the VOF of the 3.5 mm lattice's geometry that Fig. 10 is compared with (errata E-18; a diagnostic: at "
+       "3.5 mm it shares the run's geometry, at finer dx it does not):";
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    r << ' ' << points[k].dx_label << ' ' << fixed(1000 * lattice_rms[k], 2) << " mm" << (k + 1 < points.size() ? "," : ".");
+  }
   ctx.book->remark("speed_accuracy", r.str());
 }
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Regenerate the committed VOF references (gate and orifice, 2.5 and 1.25 mm)
-# with OpenFOAM's interFoam: about 10 minutes on one core. make reproduce
+# Regenerate the committed VOF references (gate and orifice, 2.5 and 1.25 mm,
+# of the lattice geometry and the physical one; the physical gate also at
+# 0.625 mm) with OpenFOAM's interFoam: about 50 minutes on one core. make reproduce
 # never runs this; `make vof-references` (or this script) does, when asked.
 #
 #   verification/vof/regenerate_references.sh [WORK_DIR]
@@ -39,4 +40,8 @@ done
 # 0.625 mm takes about half an hour on one core.
 for cell in 0.0025 0.00125 0.000625; do
   run_and_keep "physical gate" gate "$cell" gate_physical VOF_GEOMETRY=physical
+done
+# The physical orifice, the reference of the chart's orifice points.
+for cell in 0.0025 0.00125; do
+  run_and_keep "physical orifice" orifice "$cell" orifice_physical VOF_GEOMETRY=physical
 done
