@@ -1,31 +1,33 @@
 # Unit tests (label `unit`): one file per source file, one property per TEST.
 include(GoogleTest)
+# The files sit in rooms named after those of src/isph/ (tests/README.md).
 add_executable(isph_unit_tests
-  kernel_test.cpp
-  neighbour_search_test.cpp
-  sph_operators_test.cpp
-  paper_register_test.cpp
-  boundaries_test.cpp
-  free_surface_test.cpp
-  free_surface_pressure_test.cpp
-  density_error_source_test.cpp
-  pressure_laplacian_test.cpp
-  poisson_solver_test.cpp
-  ppe_multigrid_test.cpp
-  projection_equivalence_test.cpp
-  error_index_test.cpp
-  simulation_test.cpp
-  scheme_weakly_compressible_test.cpp
-  step_workspace_test.cpp
-  particle_shifting_test.cpp
+  sph/kernel_test.cpp
+  sph/neighbour_search_test.cpp
+  sph/sph_operators_test.cpp
+  boundaries/boundaries_test.cpp
+  boundaries/free_surface_test.cpp
+  boundaries/free_surface_pressure_test.cpp
+  diagnostics/error_index_test.cpp
+  diagnostics/flow_diagnostics_test.cpp
+  diagnostics/failure_detectors_test.cpp
+  pressure/pressure_laplacian_test.cpp
+  pressure/poisson_solver_test.cpp
+  pressure/ppe_multigrid_test.cpp
+  projections/density_error_source_test.cpp
+  projections/projection_equivalence_test.cpp
+  projections/scheme_weakly_compressible_test.cpp
+  projections/step_workspace_test.cpp
+  projections/particle_shifting_test.cpp
+  simulation/simulation_test.cpp
+  paper/paper_register_test.cpp
+  paper/vof_reference_test.cpp
   test_states_test.cpp
-  flow_diagnostics_test.cpp
-  vof_reference_test.cpp
-  failure_detectors_test.cpp
 )
+target_include_directories(isph_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_states.hpp
 target_link_libraries(isph_unit_tests PRIVATE isph isph_flags GTest::gtest_main)
 if(ISPH_WITH_HYPRE)  # the BoomerAMG backend (src/CMakeLists.txt)
-  target_sources(isph_unit_tests PRIVATE ppe_solver_hypre_test.cpp)
+  target_sources(isph_unit_tests PRIVATE pressure/ppe_solver_hypre_test.cpp)
 endif()
 target_compile_definitions(isph_unit_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # ctest -j2 runs two test processes on two cores: a short OpenMP spin, so
@@ -35,13 +37,13 @@ gtest_discover_tests(isph_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
                      ENVIRONMENT "GOMP_SPINCOUNT=10000" DISCOVERY_TIMEOUT 60)
 
 # The scene reader (label unit: under a second).
-add_executable(isph_scene_tests scene_test.cpp)
+add_executable(isph_scene_tests scene/scene_test.cpp)
 target_link_libraries(isph_scene_tests PRIVATE isph_scene isph_flags GTest::gtest_main)
 target_compile_definitions(isph_scene_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isph_scene_tests TEST_PREFIX "unit." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The sweep runner (label unit: a few seconds; runs two tiny points).
-add_executable(isph_sweep_tests sweep_test.cpp plan_test.cpp)
+add_executable(isph_sweep_tests scene/sweep_test.cpp scene/plan_test.cpp)
 target_link_libraries(isph_sweep_tests PRIVATE isph_scene isph_flags GTest::gtest_main)
 target_compile_definitions(isph_sweep_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isph_sweep_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
@@ -55,7 +57,7 @@ add_test(NAME unit.plan_is_kept
 set_tests_properties(unit.plan_is_kept PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=10000")
 
 # The command line, run as a user runs it (label unit: a few seconds).
-add_executable(isph_cli_tests cli_test.cpp)
+add_executable(isph_cli_tests cli/cli_test.cpp)
 target_link_libraries(isph_cli_tests PRIVATE isph_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(isph_cli_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   ISPH_BINARY="$<TARGET_FILE:isph_cli>")
@@ -65,7 +67,7 @@ gtest_discover_tests(isph_cli_tests TEST_PREFIX "unit." PROPERTIES LABELS unit D
 # Checkpoints and resumed runs (src/scene/checkpoint.hpp): in one process
 # (checkpoint_test) and through the binary (resume_test: reruns at 1 and 2
 # threads, runs stopped by signals and resumed). Label unit: about 10 s.
-add_executable(isph_resume_tests checkpoint_test.cpp resume_test.cpp)
+add_executable(isph_resume_tests scene/checkpoint_test.cpp scene/resume_test.cpp)
 target_link_libraries(isph_resume_tests PRIVATE isph_scene isph_flags GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(isph_resume_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                      ISPH_BINARY="$<TARGET_FILE:isph_cli>")
@@ -75,9 +77,9 @@ gtest_discover_tests(isph_resume_tests TEST_PREFIX "unit." PROPERTIES LABELS uni
 
 # The scene reader and --set parser under a seeded, structure-aware fuzzer
 # (issue 14; tests/scene_fuzz_test.cpp) and the crashes it found
-# (scene_reader_regressions_test.cpp): label unit runs 3000 inputs (2 s; the
+# (scene/scene_reader_regressions_test.cpp): label unit runs 3000 inputs (2 s; the
 # sanitizer preset runs them too), label fuzz 20000 (13 s).
-add_executable(isph_scene_fuzz_tests scene_fuzz_test.cpp scene_reader_regressions_test.cpp
+add_executable(isph_scene_fuzz_tests scene/scene_fuzz_test.cpp scene/scene_reader_regressions_test.cpp
                                      fuzz/scene_mutator.cpp fuzz/scene_reader_target.cpp)
 target_include_directories(isph_scene_fuzz_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isph_scene_fuzz_tests PRIVATE isph_scene isph_flags GTest::gtest_main)

@@ -38,7 +38,7 @@ struct TankState {
     // tighter than the production default of 1e-5.
     params.ppe.tolerance = 1e-9;
     // The unknowns alone as rows (the multigrid's stable numbering adds the
-    // surface particles as identity rows; tests/ppe_multigrid_test.cpp).
+    // surface particles as identity rows; tests/pressure/ppe_multigrid_test.cpp).
     params.ppe.preconditioner = PpePreconditioner::Diagonal;
     params.free_surface.beta = kJitteredBeta;
     const LatticeGeometry g = tank_geometry(0.07, 0.049, 0.06, params.dx);

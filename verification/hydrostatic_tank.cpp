@@ -63,7 +63,7 @@ rho0 g H, largest displacement 0.03-0.04 dx, at both spacings and with
 both Laplacians. The 0.45 % is the floor of the lattice: the symmetric
 gradient of a linear pressure on the square lattice at h = 1.2 dx is 0.991
 of its value (the cubic spline's normalisation,
-tests/free_surface_pressure_test.cpp reads -9.72 for -9.81), so the
+tests/boundaries/free_surface_pressure_test.cpp reads -9.72 for -9.81), so the
 equilibrium slope is 1.009 rho0 g and the RMS of that slope error over the
 column is 0.9 % / sqrt(3) = 0.52 % (a lattice error, not a convergence
 error: it does not change with dx at fixed h/dx, E-07). Without the

@@ -26,7 +26,7 @@ An SPH operator has two errors:
    symmetric kernel;
 2. the *lattice* (quadrature) error of replacing the kernel integral by a sum
    over particles, which depends only on h/dx. At h = 1.2 dx it is about
-   0.9 % for the divergence and the gradient (tests/sph_operators_test.cpp
+   0.9 % for the divergence and the gradient (tests/sph/sph_operators_test.cpp
    computes the lattice moment M = 0.991) and does not shrink when dx halves.
 
 So we refine in two ways:
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
   }
 
   /** ## Checks against the declared bounds */
-  const Real lattice_floor = 0.009;  // |M - 1| at h = 1.2 dx, tests/sph_operators_test.cpp
+  const Real lattice_floor = 0.009;  // |M - 1| at h = 1.2 dx, tests/sph/sph_operators_test.cpp
   const auto& A = fixed_ratio;
   for (Real Errors::*f : {&Errors::div3, &Errors::div4, &Errors::visc6, &Errors::gradp, &Errors::lap27}) {
     check(A[0].*f / (A[1].*f) > 2.0, "A: error falls by more than 2 over the first halving");

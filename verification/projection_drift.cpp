@@ -6,7 +6,7 @@
 `build/verification/projection_drift [--csv FILE]`.
 **Runtime:** about 15 s on 2 cores.
 
-tests/projection_equivalence_test.cpp proves that, for the same particle
+tests/projections/projection_equivalence_test.cpp proves that, for the same particle
 state, the two projections solve the same PPE and give the same pressure and
 velocity. In time stepping they still differ: projection (1) evaluates the
 PPE and the pressure gradient at r* = r_t + V_t dt (Eq. 9), projection (2)

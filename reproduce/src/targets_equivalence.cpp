@@ -3,7 +3,7 @@
 
 §5 shows that the PPE of the divergence-free projection (Eqs. 12, 25) and
 that of the density-invariant one (Eqs. 19, 26) are one equation when they
-are discretised alike; tests/projection_equivalence_test.cpp proves it to
+are discretised alike; tests/projections/projection_equivalence_test.cpp proves it to
 round-off for the same particle state. What a user sees in a run is
 different, and this target measures both parts on the gate scene:
 

@@ -6,7 +6,7 @@ run between two steps, at every output time (t = 0 included), when it is
 interrupted (SIGINT, SIGTERM) and when it completes; each write replaces the
 last one atomically (write_atomically). `isph run SCENE --out DIR --resume`
 reads it and continues, and the result is the uninterrupted run's, bit for
-bit (tests/resume_test.cpp): the same particles, the same `steps.csv` but
+bit (tests/scene/resume_test.cpp): the same particles, the same `steps.csv` but
 for its wall-time columns, the same files at the output times.
 
 What the state must hold is everything a step reads that an earlier step
@@ -28,7 +28,7 @@ ran after it) and the timings measured so far.
 
 A failed run (RunFailure) keeps the checkpoint of its last output time, not
 one of the step before the failure: the steps are deterministic, so a resume
-would fail again at the same step (tests/resume_test.cpp), and saving every
+would fail again at the same step (tests/scene/resume_test.cpp), and saving every
 step to have it would cost a copy of the whole state per step. A resume of
 it is still useful: it replays the last stretch, under a debugger say.
 

@@ -34,7 +34,7 @@ in a wall) keeps everything written before and says so in run.json.
 Bit-identical: the same scene and binary give the same particles, the same
 files and the same steps.csv but for its wall-time columns (t_search ..
 t_update), at 1 and 2 threads alike (and 3, 4: measured on the gate), and
-so does a run resumed from its checkpoint (tests/resume_test.cpp). The wall
+so does a run resumed from its checkpoint (tests/scene/resume_test.cpp). The wall
 times, run.json's timings and wall time, and checkpoint.bin (which carries
 them) are measurements and differ from run to run.
 */

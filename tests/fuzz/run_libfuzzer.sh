@@ -8,7 +8,7 @@
 #   bash tests/fuzz/run_libfuzzer.sh [RUNS] [WORK_DIR]
 # New inputs libFuzzer finds go to WORK_DIR/corpus, crashes to
 # WORK_DIR/crash-*; copy a crash into tests/fuzz_corpus/regression_*.json and
-# give it a named test (tests/scene_reader_regressions_test.cpp).
+# give it a named test (tests/scene/scene_reader_regressions_test.cpp).
 set -euo pipefail
 source_dir="$(cd "$(dirname "$0")/../.." && pwd)"
 runs="${1:-200000}"

@@ -1,7 +1,7 @@
 /**
 # A seeded, structure-aware mutator of scene files
 
-The GoogleTest fuzz runs (tests/scene_fuzz_test.cpp) need inputs that go
+The GoogleTest fuzz runs (tests/scene/scene_fuzz_test.cpp) need inputs that go
 deep into the reader, not only past its JSON parser: a byte-flipping fuzzer
 without coverage feedback rarely writes a scene that parses and then breaks
 a later check. So most mutations work on the parsed scene, knowing its

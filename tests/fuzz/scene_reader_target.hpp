@@ -8,7 +8,7 @@ read, or it is refused with a `SceneError` that names the problem. Anything
 else (another exception, a crash, undefined behaviour, a hang, an
 allocation out of proportion to the input) is a bug of the reader, and
 `read_scene_input` lets it escape to the caller: the GoogleTest runs
-(tests/scene_fuzz_test.cpp) and the optional libFuzzer entry point
+(tests/scene/scene_fuzz_test.cpp) and the optional libFuzzer entry point
 (tests/fuzz/libfuzzer_scene_reader.cpp) share this one definition.
 
 Particles are never laid here: that cost is proportional to the scene's

@@ -1,8 +1,8 @@
 // Benchmark of the SPH core (§3.2–§3.4): neighbour search and summation
 // density at N = 1e3 ... 1e6 particles, against the O(N^2) all-pairs search.
 //
-// Particles sit on a square lattice with h = 1.2 dx (19 neighbours each, as
-// in the paper's scenes); the lattice is shuffled so that memory order says
+// Particles sit on a square lattice with h = 1.2 dx (20 neighbours each within
+// 2h = 2.4 dx, as in the paper's scenes); the lattice is shuffled so that memory order says
 // nothing about position, as after many time steps without re-sorting.
 // Reported: time per particle ("per_particle", seconds). Run:
 //   build/verification/core_benchmark [--benchmark_filter=...]

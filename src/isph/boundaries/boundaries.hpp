@@ -27,7 +27,7 @@ domain is 2 or 3, and is left out if it is deeper. This single rule lays
 straight walls with two dummy rows behind them, fills the concave corner of
 a tank (the corner node is a wall: it touches the fluid diagonally) and wraps
 a convex corner such as the lip of a gate with a full quadrant of dummies,
-with no special cases (tests/boundaries_test.cpp checks both corners and
+with no special cases (tests/boundaries/boundaries_test.cpp checks both corners and
 that the near-wall density equals the interior density).
 
 A dummy takes the pressure of "the facing wall particle", P_d = P_w, as the

@@ -26,7 +26,7 @@ particle is on the surface if div r_i <= threshold (1.5 in 2-D, after
 [Lee2008], as DualSPHysics and the Manchester ISPH use).
 
 Both criteria on a square lattice at h = 1.2 dx flag exactly the outer row
-(tests/free_surface_test.cpp): the summation density of the second row is
+(tests/boundaries/free_surface_test.cpp): the summation density of the second row is
 above 0.99 rho0.
 */
 #pragma once

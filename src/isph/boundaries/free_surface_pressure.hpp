@@ -31,7 +31,7 @@ The alternatives, chosen by name (`method.free_surface_pressure`):
   `air_ghost` the zero of the pressure lands between the first and second
   missing rows (1.2-1.5 dx above the top row, measured, E-13); with the
   extrapolation a linear pressure vanishing at the top of the water is an
-  exact discrete solution of the surface rows (tests/free_surface_pressure_test.cpp).
+  exact discrete solution of the surface rows (tests/boundaries/free_surface_pressure_test.cpp).
 
 ## The Laplacian row (Eqs. 27/28 with air)
 Both Laplacian forms are L(P)_i = sum_j a_ij (P_i - P_j) with
@@ -111,7 +111,7 @@ and on the lattice sum_{all k} grad W = 0 by symmetry, so
 sum_a m_a grad_i W_ia = -sum_j m_j grad_i W_ij: the air term is
 -(P_i/rho_i^2) sum_j m_j grad_i W_ij. It cancels the self part of the
 symmetric sum exactly, leaving sum_j m_j (P_j/rho_j^2) grad_i W_ij
-(tests/free_surface_pressure_test.cpp). The air is outside the system: the
+(tests/boundaries/free_surface_pressure_test.cpp). The air is outside the system: the
 ghosts push i but nothing pushes them, so the pair antisymmetry (momentum
 conservation) of sph_operators.hpp holds among the water particles only. It completes the one-sided gradient
 that the paper's doubling approximates, so with `air_ghost` the doubling

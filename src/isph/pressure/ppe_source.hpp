@@ -37,7 +37,7 @@ uniform in the water, so b = 0 in the interior; b < 0 only where the falling
 water meets the motionless wall (the bed's wall row and the two fluid rows
 above it), and the pressure that comes out rises with depth
 (`PressurePoisson.TankAtRestHasPressureRisingWithDepthSec4` in
-tests/poisson_solver_test.cpp is the sign test; verification/hydrostatic_tank.cpp
+tests/pressure/poisson_solver_test.cpp is the sign test; verification/hydrostatic_tank.cpp
 follows it in time; paper/introduction.md, section 5, explains why the
 wall rows make it hydrostatic).
 
@@ -45,7 +45,7 @@ wall rows make it hydrostatic).
 Eqs. (25) and (26) differ only in the density that divides the sum: rho_i
 in (25), rho0 in (26). Built from the same density they coincide to
 round-off; otherwise b26_i = (rho_i / rho0) b25_i exactly
-(tests/projection_equivalence_test.cpp). The original Shao & Lo source,
+(tests/projections/projection_equivalence_test.cpp). The original Shao & Lo source,
 Eq. (19) with rho* by summation (Eq. 2) at the predicted positions, is also
 offered (`shao_lo_2003`); it is a different discretisation, and the paper's
 equivalence does not cover it.

@@ -17,7 +17,7 @@ coefficient is 2 m_j / rho_i^2 (errata E-09). Then the two coincide when
 all densities are equal (8/(2 rho)^2 = 2/rho^2) and differ at first order
 in the density variation: with rho_j = rho_i (1 + e),
 8/(rho_i + rho_j)^2 = (2/rho_i^2)(1 - e + O(e^2)).
-tests/pressure_laplacian_test.cpp measures both facts.
+tests/pressure/pressure_laplacian_test.cpp measures both facts.
 
 Each form is a tiny policy with one static function, the coefficient a_ij
 with L(P)_i = sum_j a_ij (P_i - P_j); the PPE assembly is a template on the

@@ -14,7 +14,7 @@ Eq. (8), with R = r/h:
          = 0                                       R >= 2
 
 It is C2 (W, dW/dr and d2W/dr2 are continuous at R = 1 and R = 2), positive,
-and integrates to one over the plane; tests/kernel_test.cpp proves each of
+and integrates to one over the plane; tests/sph/kernel_test.cpp proves each of
 these. Its support is a disc of radius 2h, the "influence radius" kh with
 k = 2 of §3.3, which is also the cell size of the neighbour search (§3.4).
 
@@ -22,7 +22,7 @@ k = 2 of §3.3, which is also the cell size of the neighbour search (§3.4).
 result as 1.2 times the initial particle spacing; we read that as h = 1.2 dx
 (errata E-04 records the alternative reading, support = 1.2 dx, and why we
 reject it). On a square lattice h = 1.2 dx gives a summation density of
-0.99976 rho0 (tests/sph_operators_test.cpp).
+0.99976 rho0 (tests/sph/sph_operators_test.cpp).
 
 The gradient, Eq. (7), is taken with respect to the position of particle i:
 

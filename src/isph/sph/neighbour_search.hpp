@@ -22,7 +22,7 @@ the pressure gradient, with no allocation per pair.
 Definition used throughout: j is a neighbour of i if j != i and
 r_ij^2 < (2h)^2, evaluated as (x_i - x_j)^2 + (y_i - y_j)^2 in that order by
 both searches, so the cell search and the all-pairs reference agree bit for
-bit (tests/neighbour_search_test.cpp). A particle exactly at distance 2h is
+bit (tests/sph/neighbour_search_test.cpp). A particle exactly at distance 2h is
 not a neighbour; it would contribute W = 0 anyway.
 */
 #pragma once

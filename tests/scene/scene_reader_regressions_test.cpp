@@ -1,5 +1,5 @@
 // Regression tests of src/scene/scene.cpp: each is an input the fuzzer
-// (tests/scene_fuzz_test.cpp) found to crash the reader or to escape it
+// (tests/scene/scene_fuzz_test.cpp) found to crash the reader or to escape it
 // with an exception other than SceneError, and the refusal it now gets.
 // The inputs are in tests/fuzz_corpus/regression_*.json (replayed by the
 // fuzz tests too), except the deep nestings, which are built here: 100000

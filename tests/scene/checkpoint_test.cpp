@@ -29,7 +29,7 @@ class OneThread : public ::testing::Environment {
 };
 [[maybe_unused]] const auto* const kOneThread = ::testing::AddGlobalTestEnvironment(new OneThread);
 
-// The coarse gate of tests/cli_test.cpp (dx = 7 mm: ~1e3 particles, a
+// The coarse gate of tests/cli/cli_test.cpp (dx = 7 mm: ~1e3 particles, a
 // millisecond a step).
 const std::vector<std::string> kCoarseGate = {"numerics.dx=0.007", "gate.opening=0.028", "gate.thickness=0.028",
                                               "output.station_spacing=0.007"};
