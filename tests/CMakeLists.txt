@@ -50,9 +50,9 @@ gtest_discover_tests(isph_sweep_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
                      ENVIRONMENT "GOMP_SPINCOUNT=10000;OMP_NUM_THREADS=1" DISCOVERY_TIMEOUT 60)
 
 # A plan is kept: the command `isph plan` prints meets its accuracy target
-# in a fresh run (tests/plan_run_test.sh; a gate run of about 2 s).
+# in a fresh run (tests/scene/plan_run_test.sh; a gate run of about 2 s).
 add_test(NAME unit.plan_is_kept
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plan_run_test.sh $<TARGET_FILE:isph_cli> $<TARGET_FILE:vof_case>
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene/plan_run_test.sh $<TARGET_FILE:isph_cli> $<TARGET_FILE:vof_case>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plan_run)
 set_tests_properties(unit.plan_is_kept PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1;GOMP_SPINCOUNT=10000")
 
@@ -76,7 +76,7 @@ gtest_discover_tests(isph_resume_tests TEST_PREFIX "unit." PROPERTIES LABELS uni
                      ENVIRONMENT "GOMP_SPINCOUNT=10000" DISCOVERY_TIMEOUT 60)
 
 # The scene reader and --set parser under a seeded, structure-aware fuzzer
-# (issue 14; tests/scene_fuzz_test.cpp) and the crashes it found
+# (issue 14; tests/scene/scene_fuzz_test.cpp) and the crashes it found
 # (scene/scene_reader_regressions_test.cpp): label unit runs 3000 inputs (2 s; the
 # sanitizer preset runs them too), label fuzz 20000 (13 s).
 add_executable(isph_scene_fuzz_tests scene/scene_fuzz_test.cpp scene/scene_reader_regressions_test.cpp
