@@ -76,7 +76,7 @@ gtest_discover_tests(isph_resume_tests TEST_PREFIX "unit." PROPERTIES LABELS uni
                      ENVIRONMENT "GOMP_SPINCOUNT=10000" DISCOVERY_TIMEOUT 60)
 
 # The scene reader and --set parser under a seeded, structure-aware fuzzer
-# (issue 14; tests/scene/scene_fuzz_test.cpp) and the crashes it found
+# (tests/scene/scene_fuzz_test.cpp) and the crashes it found
 # (scene/scene_reader_regressions_test.cpp): label unit runs 3000 inputs (2 s; the
 # sanitizer preset runs them too), label fuzz 20000 (13 s).
 add_executable(isph_scene_fuzz_tests scene/scene_fuzz_test.cpp scene/scene_reader_regressions_test.cpp

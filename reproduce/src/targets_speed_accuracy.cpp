@@ -40,7 +40,7 @@ convergence says whether it does.
    *acceptable* when it reaches 0.14 s with a mean RMS within X = 10 % of
    the best of its line (method and dx); the largest acceptable C is the
    last acceptable one scanning upward from the best point, before the
-   first that is not. The claim of issue 12, that the paper's step is near
+   first that is not. The suite's claim, that the paper's step is near
    the cheapest stable one at 3.5 mm, is a bound on that step over 1 ms
    (manifest.json gives X and the bound, and why). Beside the error against
    the VOF: the step's own error, each surface against its line's smallest

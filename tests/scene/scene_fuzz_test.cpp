@@ -1,4 +1,4 @@
-// Fuzz tests of src/scene/scene.hpp (issue 14, "nothing crashes, hangs or is
+// Fuzz tests of src/scene/scene.hpp ("nothing crashes, hangs or is
 // lost"): the scene reader and the --set override parser either read an
 // input or refuse it with a SceneError. The inputs come from a seeded,
 // structure-aware mutator of the shipped scenes and of the committed corpus
@@ -37,7 +37,7 @@ namespace fs = std::filesystem;
 const fs::path kSourceDir = ISPH_SOURCE_DIR;
 const fs::path kScenes = kSourceDir / "reproduce" / "scenes";
 const fs::path kCorpus = kSourceDir / "tests" / "fuzz_corpus";
-constexpr std::uint64_t kSeed = 14;  // issue 14
+constexpr std::uint64_t kSeed = 14;  // any fixed seed: a failure replays
 
 std::string file_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
