@@ -85,8 +85,6 @@ std::string finest_physical_reference(const fs::path& vof, const std::string& sc
   throw std::runtime_error(vof.string() + ": no " + scene + "_physical_* VOF reference");
 }
 
-std::string finest_physical_gate_reference(const fs::path& vof) { return finest_physical_reference(vof, "gate"); }
-
 fs::path vof_reference_surface(const fs::path& vof, const std::string& name, double t) {
   char b[32];
   std::snprintf(b, sizeof b, "surface_t%g.csv", t);

@@ -79,11 +79,9 @@ struct JetReading {
 };
 [[nodiscard]] JetReading jet_reading(const Fluid& f, double level, double x_down, double opening);
 
-/// The finest committed VOF reference of the physical gate geometry
-/// (ctx.vof / gate_physical_*: 0.625, 1.25, then 2.5 mm), its folder name;
-/// throws if none is there.
-[[nodiscard]] std::string finest_physical_gate_reference(const fs::path& vof);
-/// The same for a scene ("gate", "orifice"): SCENE_physical_<finest mesh>.
+/// The finest committed VOF reference of a scene's physical geometry
+/// (ctx.vof / SCENE_physical_*: 0.625, 1.25, then 2.5 mm; scene "gate" or
+/// "orifice"), its folder name; throws if none is there.
 [[nodiscard]] std::string finest_physical_reference(const fs::path& vof, const std::string& scene);
 /// A VOF reference's surface at time t (surface_t<t>.csv, as the extractor names it).
 [[nodiscard]] fs::path vof_reference_surface(const fs::path& vof, const std::string& name, double t);

@@ -484,7 +484,7 @@ void speed_accuracy(Context& ctx) {
   const fs::path sweeps = ctx.scenes.parent_path() / "sweeps";
   const fs::path refs = ctx.vof;
   // The finest committed physical reference.
-  const std::string ref_name = finest_physical_gate_reference(refs);
+  const std::string ref_name = finest_physical_reference(refs, "gate");
   const std::vector<double> times = ctx.quick ? std::vector<double>{0.04} : std::vector<double>{0.04, 0.10, 0.14};
   auto ref_file = [&](const std::string& name, double t) { return vof_reference_surface(refs, name, t); };
 

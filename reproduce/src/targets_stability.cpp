@@ -340,7 +340,7 @@ void gate_wcsph_beside_isph(Context& ctx) {
   }
   omp_set_num_threads(threads);
 
-  const std::string ref = finest_physical_gate_reference(ctx.vof);
+  const std::string ref = finest_physical_reference(ctx.vof, "gate");
   std::vector<std::vector<double>> rows;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     GateRun& r = runs[k];

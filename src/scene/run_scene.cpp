@@ -218,7 +218,7 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
                          " s): run.max_steps = " + std::to_string(max_steps) +
                          " reached before numerics.end_time (the CFL step shrank)");
       }
-      before.take(sim.particles(), sim.time());
+      if (next_output < setup.output_times.size()) before.take(sim.particles(), sim.time());
       const StepReport r = sim.step();
       total += r.timings;
       for (std::size_t k = 0; k < kMeasuredFailures.size(); ++k) {
