@@ -4,7 +4,8 @@
 #   ctest -L reproduce       the quick mode of every target (coarse; no plotting)
 add_executable(isph-reproduce src/main.cpp src/book.cpp src/measures.cpp src/targets_method.cpp src/targets_flow.cpp
                               src/targets_equivalence.cpp src/targets_performance.cpp
-                              src/targets_stability.cpp src/targets_speed_accuracy.cpp)
+                              src/targets_stability.cpp src/targets_speed_accuracy.cpp
+                              src/speed_accuracy_points.cpp src/targets_speed_accuracy_scenes.cpp)
 target_link_libraries(isph-reproduce PRIVATE isph_scene isph_flags)
 # The performance target's scaling sweep is the measurement of the scaling benchmark.
 target_include_directories(isph-reproduce PRIVATE ${PROJECT_SOURCE_DIR}/verification/benchmarks)

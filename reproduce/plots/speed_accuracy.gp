@@ -12,6 +12,12 @@
 # rest), the step's own error (each surface against its line's smallest
 # step: the tank's columns, and thin, the jet's), and the orifice's RMS
 # against dx (orifice.csv).
+# Third figure, speed_accuracy_scenes: the dam break's mean surface RMS
+# against the wall time and its front error against dx (dam_break.csv,
+# column method: 0 projection 1 paper, 1 projection 2 paper, 2 projection 1
+# E-13, 3 WCSPH), and the tank at rest's hydrostatic error against the wall
+# time (tank.csv, method: 0 projection 1 E-13, 1 projection 2 E-13,
+# 2 projection 1 paper, 3 projection 2 paper, 4 WCSPH).
 load 'common.gp'
 setting = system(sprintf("sed -n '1s/^# //p' '%s/points.csv'", dir))
 array names[9] = ["projection 1, paper", "projection 2, paper", "projection 1, Eq. (28)", "projection 1, PPE 1e-3", "projection 1, E-13", "WCSPH", "projection 1, position divergence", "projection 1, air ghosts", "projection 1, extrapolated ghosts"]
@@ -73,6 +79,35 @@ do for [fmt in "png svg"] {
   set xlabel 'dx [mm]'
   set ylabel 'orifice: surface RMS at 0.14 s [mm]'
   plot dir.'/orifice.csv' using (1000 * column('dx')):(1000 * column('rms_0.14')) with linespoints ls 1 pt 4 \
-       title 'projection 1 (VOF: 3.5 mm lattice geometry)'
+       title 'projection 1 against the VOF of the physical orifice', \
+       dir.'/orifice.csv' using (1000 * column('dx')):(1000 * column('rms_0.14_lattice_vof')) with linespoints ls 2 pt 6 \
+       title 'against the VOF of the 3.5 mm lattice geometry (E-18)'
+  unset multiplot
+}
+
+# The dam break and the tank at rest.
+scenes_setting = system(sprintf("sed -n '1s/^# .*; 1 OpenMP/1 OpenMP/p' '%s/tank.csv'", dir))
+array dam_names[4] = ["projection 1, paper", "projection 2, paper", "projection 1, E-13", "WCSPH"]
+array tank_names[5] = ["projection 1, E-13", "projection 2, E-13", "projection 1, paper", "projection 2, paper", "WCSPH"]
+do for [fmt in "png svg"] {
+  eval(fmt eq "png" ? png("speed_accuracy_scenes") : svg("speed_accuracy_scenes"))
+  set multiplot layout 1,3 title "The dry-bed dam break against its physical VOF; the tank at rest against hydrostatic\n".scenes_setting noenhanced
+  set logscale xy
+  set autoscale xy
+  set key bottom left
+  set xlabel 'wall time of the run to 0.14 s [s]'
+  set ylabel 'dam break: mean surface RMS [mm]'
+  plot for [m = 0:3] dir.'/dam_break.csv' using (column('method') == m ? column('wall_s') : NaN):(1000 * column('rms_mean')) \
+       with linespoints ls (m + 1) pt (m + 4) title dam_names[m + 1]
+  set xlabel 'dx [mm]'
+  set ylabel "dam break: front error [% of the VOF front's run]"
+  set key top left
+  plot for [m = 0:3] dir.'/dam_break.csv' using (column('method') == m ? 1000 * column('dx') : NaN):(100 * column('front_error')) \
+       with linespoints ls (m + 1) pt (m + 4) title dam_names[m + 1]
+  set xlabel 'wall time of the run [s]'
+  set ylabel 'tank at rest: RMS of P - rho0 g (H - y) [% of rho0 g H]'
+  set key top right
+  plot for [m = 0:4] dir.'/tank.csv' using (column('method') == m ? column('wall_s') : NaN):(100 * column('error')) \
+       with linespoints ls (m + 1) pt (m + 4) title tank_names[m + 1]
   unset multiplot
 }
