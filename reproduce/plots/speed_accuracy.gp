@@ -3,7 +3,8 @@
 # against the wall time on one thread, one line a configuration
 # (points.csv, column method: 0 projection 1 paper, 1 projection 2 paper,
 # 2 projection 1 Eq. 28, 3 projection 1 PPE 1e-3, 4 E-13, 5 WCSPH,
-# 6 position divergence, 7 air ghosts, 8 extrapolated ghosts), log-log;
+# 6 position divergence, 7 air ghosts, 8 extrapolated ghosts, 9 half-spacing
+# faces, from 2.5 mm), log-log;
 # (right) the RMS against dx, with the VOF's own meshes against the finest
 # (vof_mesh.csv). The machine, threads and load: the comment line of points.csv.
 # Second figure, speed_accuracy_steps: the RMS and the wall time against the
@@ -15,15 +16,17 @@
 # Third figure, speed_accuracy_scenes: the dam break's mean surface RMS
 # against the wall time and its front error against dx (dam_break.csv,
 # column method: 0 projection 1 paper, 1 projection 2 paper, 2 projection 1
-# E-13, 3 WCSPH), and the tank at rest's hydrostatic error against the wall
-# time (tank.csv, method: 0 projection 1 E-13, 1 projection 2 E-13,
-# 2 projection 1 paper, 3 projection 2 paper, 4 WCSPH).
+# E-13, 3 WCSPH, 4 half-spacing faces), and the tank at rest's hydrostatic
+# error against the wall time (tank.csv, method: 0 projection 1 E-13,
+# 1 projection 2 E-13, 2 projection 1 paper, 3 projection 2 paper, 4 WCSPH,
+# 5 projection 1 E-13 with half-spacing faces).
 load 'common.gp'
 setting = system(sprintf("sed -n '1s/^# //p' '%s/points.csv'", dir))
-array names[9] = ["projection 1, paper", "projection 2, paper", "projection 1, Eq. (28)", "projection 1, PPE 1e-3", "projection 1, E-13", "WCSPH", "projection 1, position divergence", "projection 1, air ghosts", "projection 1, extrapolated ghosts"]
+array names[10] = ["projection 1, paper", "projection 2, paper", "projection 1, Eq. (28)", "projection 1, PPE 1e-3", "projection 1, E-13", "WCSPH", "projection 1, position divergence", "projection 1, air ghosts", "projection 1, extrapolated ghosts", "projection 1, half-spacing faces"]
 set style line 7 lc rgb '#e377c2' lw 2 dt 2
 set style line 8 lc rgb '#7f7f7f' lw 2 dt 3
 set style line 10 lc rgb '#17becf' lw 2 dt 4
+set style line 11 lc rgb '#000000' lw 2 dt 1
 do for [fmt in "png svg"] {
   eval(fmt eq "png" ? png("speed_accuracy") : svg("speed_accuracy"))
   set multiplot layout 1,2 title "The gate against the physical flow (VOF, physical geometry)\n".setting noenhanced
@@ -31,12 +34,12 @@ do for [fmt in "png svg"] {
   set key bottom left
   set xlabel 'wall time of the run to 0.14 s [s]'
   set ylabel 'mean surface RMS [mm]'
-  plot for [m = 0:8] dir.'/points.csv' using (column('method') == m ? column('wall_s') : NaN):(1000 * column('rms_mean')) \
-       with linespoints ls (m == 8 ? 10 : m + 1) pt (m + 4) title names[m + 1]
+  plot for [m = 0:9] dir.'/points.csv' using (column('method') == m ? column('wall_s') : NaN):(1000 * column('rms_mean')) \
+       with linespoints ls (m == 9 ? 11 : m == 8 ? 10 : m + 1) pt (m + 4) title names[m + 1]
   set xlabel 'dx [mm]'
   set key top left
-  plot for [m = 0:8] dir.'/points.csv' using (column('method') == m ? 1000 * column('dx') : NaN):(1000 * column('rms_mean')) \
-       with linespoints ls (m == 8 ? 10 : m + 1) pt (m + 4) title names[m + 1], \
+  plot for [m = 0:9] dir.'/points.csv' using (column('method') == m ? 1000 * column('dx') : NaN):(1000 * column('rms_mean')) \
+       with linespoints ls (m == 9 ? 11 : m == 8 ? 10 : m + 1) pt (m + 4) title names[m + 1], \
        dir.'/vof_mesh.csv' using (1000 * column('cell')):(1000 * column('rms')) with points pt 6 ps 2 lc rgb 'black' title 'VOF mesh vs finest'
   unset multiplot
 }
@@ -87,8 +90,8 @@ do for [fmt in "png svg"] {
 
 # The dam break and the tank at rest.
 scenes_setting = system(sprintf("sed -n '1s/^# .*; 1 OpenMP/1 OpenMP/p' '%s/tank.csv'", dir))
-array dam_names[4] = ["projection 1, paper", "projection 2, paper", "projection 1, E-13", "WCSPH"]
-array tank_names[5] = ["projection 1, E-13", "projection 2, E-13", "projection 1, paper", "projection 2, paper", "WCSPH"]
+array dam_names[5] = ["projection 1, paper", "projection 2, paper", "projection 1, E-13", "WCSPH", "projection 1, half-spacing faces"]
+array tank_names[6] = ["projection 1, E-13", "projection 2, E-13", "projection 1, paper", "projection 2, paper", "WCSPH", "projection 1, E-13, half-spacing faces"]
 do for [fmt in "png svg"] {
   eval(fmt eq "png" ? png("speed_accuracy_scenes") : svg("speed_accuracy_scenes"))
   set multiplot layout 1,3 title "The dry-bed dam break against its physical VOF; the tank at rest against hydrostatic\n".scenes_setting noenhanced
@@ -97,17 +100,17 @@ do for [fmt in "png svg"] {
   set key bottom left
   set xlabel 'wall time of the run to 0.14 s [s]'
   set ylabel 'dam break: mean surface RMS [mm]'
-  plot for [m = 0:3] dir.'/dam_break.csv' using (column('method') == m ? column('wall_s') : NaN):(1000 * column('rms_mean')) \
-       with linespoints ls (m + 1) pt (m + 4) title dam_names[m + 1]
+  plot for [m = 0:4] dir.'/dam_break.csv' using (column('method') == m ? column('wall_s') : NaN):(1000 * column('rms_mean')) \
+       with linespoints ls (m == 4 ? 11 : m + 1) pt (m + 4) title dam_names[m + 1]
   set xlabel 'dx [mm]'
   set ylabel "dam break: front error [% of the VOF front's run]"
   set key top left
-  plot for [m = 0:3] dir.'/dam_break.csv' using (column('method') == m ? 1000 * column('dx') : NaN):(100 * column('front_error')) \
-       with linespoints ls (m + 1) pt (m + 4) title dam_names[m + 1]
+  plot for [m = 0:4] dir.'/dam_break.csv' using (column('method') == m ? 1000 * column('dx') : NaN):(100 * column('front_error')) \
+       with linespoints ls (m == 4 ? 11 : m + 1) pt (m + 4) title dam_names[m + 1]
   set xlabel 'wall time of the run [s]'
   set ylabel 'tank at rest: RMS of P - rho0 g (H - y) [% of rho0 g H]'
   set key top right
-  plot for [m = 0:4] dir.'/tank.csv' using (column('method') == m ? column('wall_s') : NaN):(100 * column('error')) \
-       with linespoints ls (m + 1) pt (m + 4) title tank_names[m + 1]
+  plot for [m = 0:5] dir.'/tank.csv' using (column('method') == m ? column('wall_s') : NaN):(100 * column('error')) \
+       with linespoints ls (m == 5 ? 11 : m + 1) pt (m + 4) title tank_names[m + 1]
   unset multiplot
 }

@@ -82,6 +82,8 @@ namespace {
 
 // A point is acceptable within 10 % of the best RMS of its line (manifest.json, courant_*: set before the sweep ran).
 constexpr double kAcceptable = 0.10;
+// The configuration with the solid faces half a spacing from the wall particles (errata E-25).
+constexpr const char kFacesLabel[] = "projection 1, half-spacing faces";
 constexpr double kPaperCourant = 0.41;  // dt = 1 ms at dx = 3.5 mm (accuracy_gate.json; 1.004 ms)
 // The step sweep's point of the paper's Courant number: dt = 1 ms exactly at
 // 3.5 mm, C = 0.408 (accuracy_gate_dt_*.json: its steps divide the outputs).
@@ -427,6 +429,12 @@ void speed_accuracy(Context& ctx) {
     for (const SweepPoint& p : spec.points) {
       const std::string& label = spec.axes[0].points[p.position[0]].label;
       const bool surface = std::find(surface_labels.begin(), surface_labels.end(), label) != surface_labels.end();
+      // The half-spacing faces from 2.5 mm (at 3.5 mm the geometry refuses
+      // its 4-spacing plate), to 1.75 mm in quick mode for two points.
+      if (label == kFacesLabel) {
+        if (p.position[1] >= 1 && p.position[1] <= (ctx.quick ? 2U : 3U)) kept.push_back(p);
+        continue;
+      }
       const std::size_t finest = ctx.quick || label == "WCSPH" ? 1 : surface ? 2 : 3;
       if (p.position[1] <= finest) kept.push_back(p);
     }
@@ -455,8 +463,8 @@ void speed_accuracy(Context& ctx) {
 
   // The order of convergence of each configuration, and the Pareto front.
   const std::vector<std::string> methods = sweep["axes"][0]["labels"];
-  const std::vector<std::string> ids = {"p1_paper", "p2_paper", "p1_lee2008", "p1_tol1e-3", "p1_e13",
-                                        "wcsph",    "p1_posdiv", "p1_airghost", "p1_ghostx"};
+  const std::vector<std::string> ids = {"p1_paper", "p2_paper",  "p1_lee2008", "p1_tol1e-3", "p1_e13",
+                                        "wcsph",    "p1_posdiv", "p1_airghost", "p1_ghostx",  "p1_faces"};
   std::vector<std::vector<double>> order_rows;
   std::ostringstream remark;
   remark << vof_remark.str() << " ISPH (" << setting.str() << "), mean surface RMS over t =";
@@ -480,7 +488,16 @@ void speed_accuracy(Context& ctx) {
     if (m < ids.size()) {
       ctx.book->record("speed_accuracy", ids[m] + "_order", order);
       const Point* paper_dx = at[methods[m]]["3.5 mm"];
-      ctx.book->record("speed_accuracy", ids[m] + "_rms_3.5mm_mm", paper_dx ? 1000 * paper_dx->mean_rms : NAN);
+      if (methods[m] != kFacesLabel)
+        ctx.book->record("speed_accuracy", ids[m] + "_rms_3.5mm_mm", paper_dx ? 1000 * paper_dx->mean_rms : NAN);
+      if (methods[m] == kFacesLabel) {
+        // Against the wall-line faces at the same spacing: what E-25's choice costs or gains.
+        const Point* faces = at[methods[m]]["2.5 mm"];
+        const Point* lines = at[methods[0]]["2.5 mm"];
+        ctx.book->record("speed_accuracy", ids[m] + "_rms_2.5mm_mm", faces ? 1000 * faces->mean_rms : NAN);
+        ctx.book->record("speed_accuracy", ids[m] + "_over_p1_rms_2.5mm",
+                         faces && lines ? faces->mean_rms / lines->mean_rms : NAN);
+      }
       if (std::find(surface_labels.begin(), surface_labels.end(), methods[m]) != surface_labels.end()) {
         const Point* next_dx = at[methods[m]]["2.5 mm"];
         ctx.book->record("speed_accuracy", ids[m] + "_rms_2.5mm_mm", next_dx ? 1000 * next_dx->mean_rms : NAN);

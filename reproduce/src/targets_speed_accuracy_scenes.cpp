@@ -37,9 +37,15 @@ of the error and must vanish as dx -> 0.
 
 Each point runs alone on one OpenMP thread, the failure detectors only
 recording: a point fails when its run cannot go on, and is shown as failed,
-not compared. Quick mode (--quick): the dam break's three ISPH
+not compared. Quick mode (--quick): the dam break's four ISPH
 configurations at 3.5 and 2.5 mm to 0.04 s; the tank's E-13 configurations
-at H/dx = 21 and 30 and the paper's at 21, to 0.25 s.
+and the half-spacing faces at H/dx = 21 and 30 and the paper's at 21, to
+0.25 s.
+
+Both scenes carry a configuration with the solid faces half a spacing from
+the wall particles (walls.face = half_spacing, errata E-25): the water then
+has the scene's dimensions at every dx, and the difference from the same
+method with the default faces is what that reading of the lattice costs.
 */
 #include <algorithm>
 #include <cmath>
@@ -95,11 +101,12 @@ void dam_break_chart(Context& ctx, const fs::path& dir) {
   std::vector<std::string> extra;
   if (ctx.quick) extra = {"numerics.end_time=0.04", "numerics.output_times=[0,0.04]"};
   SweepSpec spec = load_sweep(sweeps / "accuracy_dam_break.json", extra);
-  // Here: both projections as the paper has them to 1.75 mm, E-13's
-  // configuration to 2.5 mm; quick: the three to 2.5 mm.
+  // Here: projection 1 as the paper has it at the four spacings, projection
+  // 2 and the half-spacing faces (m = 4) to 1.75 mm, E-13's configuration to
+  // 2.5 mm, WCSPH (m = 3) on demand; quick: the four ISPH ones to 2.5 mm.
   keep_points(spec, [&](std::size_t m, std::size_t d) {
-    if (ctx.quick) return m <= 2 && d <= 1;
-    return (m <= 1 && d <= 2) || (m == 2 && d <= 1);
+    if (ctx.quick) return m != 3 && d <= 1;
+    return m == 0 || ((m == 1 || m == 4) && d <= 2) || (m == 2 && d <= 1);
   });
   const Scene scene = load_scene(spec.scene.string(), {});
   const double face = scene.number("geometry.tank_length");  // the column's face at t = 0
@@ -181,7 +188,7 @@ void dam_break_chart(Context& ctx, const fs::path& dir) {
 
   // The orders, per configuration, of the surface and of the front.
   const std::vector<std::string> methods = sweep["axes"][0]["labels"];
-  const std::vector<std::string> ids = {"dam_p1_paper", "dam_p2_paper", "dam_p1_e13", "dam_wcsph"};
+  const std::vector<std::string> ids = {"dam_p1_paper", "dam_p2_paper", "dam_p1_e13", "dam_wcsph", "dam_p1_faces"};
   r << "ISPH (" << setting << "), mean surface RMS over t =";
   for (const double t : times) r << ' ' << t;
   r << " s, and the front's error (the sum over the times of its distance from the reference's front over the sum "
@@ -216,7 +223,7 @@ void dam_break_chart(Context& ctx, const fs::path& dir) {
       ctx.book->record("speed_accuracy", ids[m] + "_rms_3.5mm_mm", rms_mm.front());
       ctx.book->record("speed_accuracy", ids[m] + "_front_3.5mm_pct", front_pct.front());
       ctx.book->record("speed_accuracy", ids[m] + "_front_last_3.5mm_pct", 100 * front_last[first]);
-      if (m <= 1) {
+      if (m <= 1 || m == 4) {
         ctx.book->record("speed_accuracy", ids[m] + "_order", order);
         ctx.book->record("speed_accuracy", ids[m] + "_front_order", front_order);
       }
@@ -235,11 +242,14 @@ void tank_chart(Context& ctx, const fs::path& dir) {
   std::vector<std::string> extra;
   if (ctx.quick) extra = {"numerics.end_time=0.25", "numerics.output_times=[0,0.25]"};
   SweepSpec spec = load_sweep(sweeps / "accuracy_tank.json", extra);
-  // Here: E-13's two configurations at H/dx = 21, 30, 43, the paper's two at
-  // 43; quick: E-13's at 21 and 30, the paper's at 21.
+  // Here: E-13's two configurations and projection 1's with the
+  // half-spacing faces (m = 5) at H/dx = 21, 30, 43, the paper's two at 43,
+  // WCSPH (m = 4) and H/dx = 60 on demand; quick: E-13's and the faces at 21
+  // and 30, the paper's at 21.
   keep_points(spec, [&](std::size_t m, std::size_t d) {
-    if (ctx.quick) return (m <= 1 && d <= 1) || ((m == 2 || m == 3) && d == 0);
-    return (m <= 1 && d <= 2) || ((m == 2 || m == 3) && d == 2);
+    const bool holds = m <= 1 || m == 5;
+    if (ctx.quick) return (holds && d <= 1) || ((m == 2 || m == 3) && d == 0);
+    return (holds && d <= 2) || ((m == 2 || m == 3) && d == 2);
   });
   const Scene scene = load_scene(spec.scene.string(), {});
   const double depth = scene.number("geometry.depth");
@@ -292,8 +302,8 @@ void tank_chart(Context& ctx, const fs::path& dir) {
             rows);
 
   const std::vector<std::string> methods = sweep["axes"][0]["labels"];
-  const std::vector<std::string> ids = {"tank_p1_e13", "tank_p2_e13", "tank_p1_paper", "tank_p2_paper",
-                                        "tank_wcsph"};
+  const std::vector<std::string> ids = {"tank_p1_e13",   "tank_p2_e13", "tank_p1_paper",
+                                        "tank_p2_paper", "tank_wcsph",  "tank_p1_e13_faces"};
   std::ostringstream r;
   r << "The tank at rest (accuracy_tank.json: water 0.15 m deep, C = 0.41; " << setting << "): the RMS of P - rho0 g "
     << "(H - y) over the fluid at " << end << " s, in % of rho0 g H (H = " << depth
@@ -328,7 +338,7 @@ void tank_chart(Context& ctx, const fs::path& dir) {
       const Point* shown = ctx.quick ? pts.back() : at43;
       const auto at = shown ? static_cast<std::size_t>(shown - points.data()) : 0;
       ctx.book->record("speed_accuracy", ids[m] + "_error_43_pct", shown ? 100 * physical[at] : NAN);
-      if (m <= 1) {
+      if (m <= 1 || m == 5) {
         ctx.book->record("speed_accuracy", ids[m] + "_lattice_error_43_pct", shown ? 100 * lattice[at] : NAN);
         ctx.book->record("speed_accuracy", ids[m] + "_order", order);
       }

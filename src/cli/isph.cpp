@@ -152,6 +152,19 @@ int info(const Args& a) {
     std::printf("particles: at most %.4g in all (from the geometry; not laid, to answer at once)\n",
                 need.particles);
   }
+  {
+    // Where the water is between the solids' faces (walls.face, errata E-25).
+    const LatticeGeometry& g = s.geometry;
+    const SolidFace face = solid_face_from_name(scene.text("walls.face"));
+    const double inset = face == SolidFace::HalfSpacing ? 0.5 * dx : 0.0;  // face beyond the wall line
+    const NodeBox& w = g.water.front();
+    const double x0 = g.origin.x + (w.a0 - 1) * dx + inset, x1 = g.origin.x + (w.a1 + 1) * dx - inset;
+    const double top = g.origin.y + (w.b1 + 0.5) * dx, bed = g.origin.y + inset;
+    std::printf("solid faces: %s; the water at t = 0 from x = %.5g to %.5g m (%.5g m; the scene: %g m), "
+                "%.5g m deep (the scene: %g m)\n",
+                to_string(face), x0, x1, x1 - x0, scene.number("geometry.tank_length"), top - bed,
+                scene.number("geometry.depth"));
+  }
   std::printf("dx = %g m, h = %g m, dt = %g s%s\n", dx, s.params.h(), dt,
               wcsph                   ? " (cap; the explicit limits below)"
               : s.params.time.adaptive ? " (cap; CFL-adaptive)"

@@ -57,6 +57,10 @@ const std::vector<Key>& keys() {
       {"channel.length", 0.3, "m", Kind::Positive, "bed downstream of the gate", {0, kLongest}},
       {"channel.end_wall", false, "-", Kind::Bool, "a vertical wall at the end of the bed (Fig. 5); else an outflow"},
       {"channel.end_wall_height", 0.2, "m", Kind::Positive, "height of that wall", {0, kLongest}},
+      {"walls.face", "wall_line", "-", Kind::Text,
+       "where a solid's face lies: wall_line (the line of its wall particles, the reproduction's reading) or "
+       "half_spacing (half a spacing from them on the water's side: the particles' volumes tile the scene's "
+       "dimensions; errata E-25)"},
       {"walls.no_slip", true, "-", Kind::Bool, "no-slip walls (viscous term sees the walls at rest); false: free slip"},
       // D is a squared speed (of order g H); 1e4 m^2/s^2 is a 100 m/s push.
       {"walls.repulsion_D", 1.0, "m^2/s^2", Kind::Number, "strength D of the repulsive force [Monaghan1994] (E-08)", {0, 1e4}},
@@ -394,6 +398,7 @@ void validate(const Scene& s, const Reporter& r) {
   check_name(r, "method.density_source", s.text("method.density_source"), density_source_from_name);
   check_name(r, "method.density_correction", s.text("method.density_correction"), density_correction_from_name);
   check_name(r, "method.free_surface", s.text("method.free_surface"), free_surface_criterion_from_name);
+  check_name(r, "walls.face", s.text("walls.face"), solid_face_from_name);
   check_name(r, "walls.repulsion_from", s.text("walls.repulsion_from"), repulsion_from_name);
   check_name(r, "walls.penetrated", s.text("walls.penetrated"), penetration_response_from_name);
   check_name(r, "method.free_surface_pressure", s.text("method.free_surface_pressure"), free_surface_pressure_from_name);
@@ -636,6 +641,7 @@ SceneSetup build_setup(const Scene& s) {
   for (const auto& t : s.values.at("numerics.output_times")) out.output_times.push_back(t.get<double>());
 
   out.is_gate = s.text("geometry.kind") == "gate";
+  const SolidFace face = solid_face_from_name(s.text("walls.face"));
   if (out.is_gate) {
     GateDimensions& d = out.gate;
     d.tank_length = s.number("geometry.tank_length");
@@ -651,6 +657,7 @@ SceneSetup build_setup(const Scene& s) {
     d.downstream_length = s.number("channel.length");
     d.end_wall = s.flag("channel.end_wall");
     d.end_wall_height = s.number("channel.end_wall_height");
+    d.face = face;
     try {
       out.geometry = gate_geometry(d, p.dx);
     } catch (const std::invalid_argument& e) {
@@ -662,8 +669,8 @@ SceneSetup build_setup(const Scene& s) {
     if (!d.end_wall) p.outflow_x = out.stations.bed_end + 2 * p.dx;
   } else {
     out.geometry = tank_geometry(s.number("geometry.tank_length"), s.number("geometry.depth"),
-                                 s.number("geometry.wall_height"), p.dx);
-    out.stations.bed_end = (out.geometry.flow.a1 + 1) * p.dx;
+                                 s.number("geometry.wall_height"), p.dx, face);
+    out.stations.bed_end = out.geometry.origin.x + (out.geometry.flow.a1 + 1) * p.dx;
   }
   const double limit = memory_limit_mib(s);
   const ResourceEstimate need = estimate_resources(out);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -85,6 +86,82 @@ TEST(LayParticles, GateLipIsAConvexCornerWithDummiesSec35) {
   EXPECT_EQ(t.s.kind[static_cast<std::size_t>(t.at(12, 6))], ParticleKind::Dummy);
   EXPECT_EQ(t.s.kind[static_cast<std::size_t>(t.at(11, 8))], ParticleKind::Wall);
   EXPECT_EQ(t.at(13, 3) >= 0, false);  // under the lip: flow, no water at t = 0 outside the tank
+}
+
+// Property (walls.face = half_spacing, errata E-25): the solid faces lie half
+// a spacing from the wall particles on the water's side, so the fluid
+// particles' volumes tile the scene's dimensions exactly: the tank's water
+// fills 0 <= x <= L and 0 <= y <= H (first column and row at dx/2, the last
+// at L - dx/2 and H - dx/2, the wall lines at -dx/2 and L + dx/2), where
+// with the wall-line face (the default) the same nodes sit at whole
+// spacings and the faces are the wall lines 0 and L + dx. Tolerance: 1e-12
+// m, the round-off of node * dx.
+TEST(SolidFace, HalfSpacingFacesPutTheTanksWaterWhereTheSceneSaysE25) {
+  constexpr Real L = 10 * kDx, H = 6 * kDx;
+  for (const SolidFace face : {SolidFace::WallLine, SolidFace::HalfSpacing}) {
+    ParticleSet s;
+    (void)lay_particles(tank_geometry(L, H, 8 * kDx, kDx, face), FluidProperties{}, s);
+    Real fx0 = 1, fx1 = -1, fy0 = 1, fy1 = -1, wx0 = 1, wx1 = -1, wy0 = 1;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s.kind[i] == ParticleKind::Fluid) {
+        fx0 = std::min(fx0, s.x[i]), fx1 = std::max(fx1, s.x[i]);
+        fy0 = std::min(fy0, s.y[i]), fy1 = std::max(fy1, s.y[i]);
+      } else if (s.kind[i] == ParticleKind::Wall) {
+        wx0 = std::min(wx0, s.x[i]), wx1 = std::max(wx1, s.x[i]), wy0 = std::min(wy0, s.y[i]);
+      }
+    }
+    const Real gap = face == SolidFace::HalfSpacing ? 0.5 * kDx : kDx;  // first fluid node from its face
+    const Real wall = face == SolidFace::HalfSpacing ? -0.5 * kDx : 0.0;  // the wall line behind the face
+    EXPECT_NEAR(fx0, gap, 1e-12) << to_string(face);
+    EXPECT_NEAR(fy0, gap, 1e-12) << to_string(face);
+    EXPECT_NEAR(fx1, gap + L - kDx, 1e-12) << to_string(face);
+    EXPECT_NEAR(fy1 + 0.5 * kDx, H + (face == SolidFace::HalfSpacing ? 0 : 0.5 * kDx), 1e-12) << to_string(face);
+    EXPECT_NEAR(wx0, wall, 1e-12) << to_string(face);
+    EXPECT_NEAR(wy0, wall, 1e-12) << to_string(face);
+    EXPECT_NEAR(wx1, L + (face == SolidFace::HalfSpacing ? 0.5 * kDx : kDx), 1e-12) << to_string(face);
+  }
+}
+
+// Property: with half_spacing every face of the gate lands where the scene
+// puts it (upstream face at L, downstream face at L + t, lip at the
+// opening; the orifice's edges at its bottom and top): each wall line half
+// a spacing beyond its face, away from the water; a plate of 4 dx would
+// leave its faces sharing a dummy and is refused, naming the rule.
+TEST(SolidFace, HalfSpacingFacesPutTheGatesFacesWhereTheSceneSaysE25) {
+  GateDimensions d;
+  d.tank_length = 10 * kDx;
+  d.depth = 8 * kDx;
+  d.opening = 3 * kDx;
+  d.gate_top = 12 * kDx;
+  d.gate_thickness = 5 * kDx;
+  d.downstream_length = 6 * kDx;
+  d.face = SolidFace::HalfSpacing;
+  const LatticeGeometry g = gate_geometry(d, kDx);
+  ASSERT_EQ(g.solids.size(), 3U);  // upstream wall, bed, plate
+  const NodeBox& plate = g.solids[2];
+  const auto x = [&](int a) { return g.origin.x + a * kDx; };
+  const auto y = [&](int b) { return g.origin.y + b * kDx; };
+  EXPECT_NEAR(x(plate.a0) - 0.5 * kDx, d.tank_length, 1e-12);                     // upstream face
+  EXPECT_NEAR(x(plate.a1) + 0.5 * kDx, d.tank_length + d.gate_thickness, 1e-12);  // downstream face
+  EXPECT_NEAR(y(plate.b0) - 0.5 * kDx, d.opening, 1e-12);                         // the lip
+  const GateStations st = gate_stations(d, kDx);
+  EXPECT_NEAR(st.gate_upstream, x(plate.a0), 1e-12);  // the stations are the wall lines
+  EXPECT_NEAR(st.gate_downstream, x(plate.a1), 1e-12);
+  d.orifice = true;
+  d.orifice_bottom = 2 * kDx;
+  d.orifice_height = 3 * kDx;
+  const LatticeGeometry o = gate_geometry(d, kDx);
+  ASSERT_EQ(o.solids.size(), 4U);  // upstream wall, bed, below and above the orifice
+  EXPECT_NEAR(o.origin.y + o.solids[2].b1 * kDx + 0.5 * kDx, d.orifice_bottom, 1e-12);
+  EXPECT_NEAR(o.origin.y + o.solids[3].b0 * kDx - 0.5 * kDx, d.orifice_bottom + d.orifice_height, 1e-12);
+  d.orifice = false;
+  d.gate_thickness = 4 * kDx;
+  try {
+    (void)gate_geometry(d, kDx);
+    ADD_FAILURE() << "a 4 dx plate with half-spacing faces was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("below 5 dx with walls.face = half_spacing"), std::string::npos) << e.what();
+  }
 }
 
 // Property: wall + two dummy rows complete the support of every fluid

@@ -4,8 +4,27 @@
 Helpers that turn the dimensions of a tank, a gate or an orifice into the
 boxes of lattice nodes of `LatticeGeometry` (boundaries.hpp). Lengths are in
 metres and rounded to whole particle spacings; node (a, b) sits at
-(a dx, b dx), with the bed's wall line at b = 0 and the upstream wall's at
-a = 0, so the first fluid node is (1, 1).
+origin + (a dx, b dx), with the bed's wall line at b = 0 and the upstream
+wall's at a = 0, so the first fluid node is (1, 1).
+
+Where the solid's *face* lies relative to its wall particles is a choice
+(scene key `walls.face`, errata E-25), and it decides where the scene's
+dimensions are measured from:
+- `wall_line` (the default, the reading of the reproduction): the face is
+  the line of the wall particles. The origin is (0, 0), the upstream wall
+  and the bed at x = 0 and y = 0, and a tank of N = L / dx fluid columns is
+  L + dx wide between its wall lines: at dx = 3.5 mm the tank of §6.1 is
+  3.5 mm longer than 0.15 m and its water, N rows and half a spacing above
+  the top one, 1.75 mm deeper (E-18).
+- `half_spacing`: the face lies half a spacing from the wall particles on
+  the water's side, so that the fluid particles' volumes (dx^2 each) tile
+  the scene's dimensions. The origin is (-dx/2, -dx/2): the upstream wall
+  line at x = -dx/2, its face at 0; N = L / dx columns fill 0 <= x <= L
+  and N = H / dx rows fill 0 <= y <= H. Every face of the gate follows the
+  same rule: the plate's wall lines half a spacing inside its faces (one
+  node fewer across it), the lip's and the orifice's upper edge's one node
+  higher, so that the faces land where the scene puts them, to the
+  lattice's rounding.
 
 The scene files (src/scene/scene.hpp) fill these structures; every choice the paper
 leaves open (gate thickness, opening, downstream length) is a field here
@@ -17,12 +36,22 @@ and is recorded in paper/errata.md (E-14).
 
 namespace isph {
 
+/// Where a solid's face lies relative to its wall particles (walls.face).
+enum class SolidFace { WallLine, HalfSpacing };
+inline constexpr NameTable<SolidFace, 2> kSolidFaces{
+    {{"wall_line", SolidFace::WallLine}, {"half_spacing", SolidFace::HalfSpacing}}};
+[[nodiscard]] inline SolidFace solid_face_from_name(std::string_view name) {
+  return choose_by_name("walls.face", name, kSolidFaces);
+}
+[[nodiscard]] inline const char* to_string(SolidFace f) { return name_of(f, kSolidFaces); }
+
 /// A closed tank with an open top (the hydrostatic tank).
-[[nodiscard]] LatticeGeometry tank_geometry(Real width, Real depth, Real wall_height, Real dx);
+[[nodiscard]] LatticeGeometry tank_geometry(Real width, Real depth, Real wall_height, Real dx,
+                                            SolidFace face = SolidFace::WallLine);
 
 /// The §6.1 gate: a tank of `tank_length` holding water `depth` deep behind
-/// a vertical plate (upstream face at x = tank_length + dx, the first node
-/// beyond the water), `gate_thickness` thick, whose lip is `opening` above
+/// a vertical plate (its upstream wall line the first node beyond the
+/// water: at x = tank_length + dx with walls.face = wall_line), `gate_thickness` thick, whose lip is `opening` above
 /// the bed and whose top is at `gate_top`; a horizontal bed continues
 /// `downstream_length` beyond the plate and ends open, or at a vertical wall.
 /// Variants: `gate = false` (the gate removed: a dry-bed dam break) and
@@ -42,10 +71,13 @@ struct GateDimensions {
   Real downstream_length = 0.3;  ///< bed beyond the plate
   bool end_wall = false;         ///< a vertical wall at the end of the bed (Fig. 5)
   Real end_wall_height = 0.2;
+  SolidFace face = SolidFace::WallLine;  ///< walls.face (errata E-25)
 };
 [[nodiscard]] LatticeGeometry gate_geometry(const GateDimensions& d, Real dx);
 
-/// x of the plate's faces (upstream, downstream) and of the end of the bed [m].
+/// x of the plate's wall lines (upstream, downstream: the faces with
+/// walls.face = wall_line, half a spacing outside them with half_spacing)
+/// and of the end of the bed (the last fluid column's x plus one spacing) [m].
 struct GateStations {
   Real gate_upstream = 0, gate_downstream = 0, bed_end = 0;
 };
