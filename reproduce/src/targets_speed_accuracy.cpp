@@ -14,17 +14,20 @@ its lattice's geometric error (at dx = 3.5 mm the tank 4 mm longer, the
 water 2.2 mm higher at t = 0), which must vanish as dx -> 0; the fitted order of
 convergence says whether it does.
 
-1. *Against dx* (reproduce/sweeps/accuracy_gate.json): eight ISPH
+1. *Against dx* (reproduce/sweeps/accuracy_gate.json): nine ISPH
    configurations (the paper's projection 1 and 2, projection 1 with Eq.
    (28), projection 1 with the PPE solved to 1e-3, the E-13 configuration,
-   and three that change projection 1's free surface alone: the
+   three that change projection 1's free surface alone: the
    position-divergence criterion, P = 0 on air ghosts, and on ghosts
-   extrapolated half a spacing out) at dx = 3.5, 2.5, 1.75, 1.25 mm, the
-   step at the paper's Courant number (C = 0.41, dt proportional to dx);
-   and the weakly compressible baseline (paper/chapters/wcsph.md). In make
-   reproduce the baseline runs at 3.5 and 2.5 mm only (its step is the
-   acoustic one, 16 times smaller) and the three free-surface
-   configurations at 3.5, 2.5 and 1.75 mm; `isph sweep` runs the rest.
+   extrapolated half a spacing out; and projection 1 with the solid faces
+   half a spacing from the wall particles, walls.face = half_spacing,
+   errata E-25) at dx = 3.5, 2.5, 1.75, 1.25 mm, the step at the paper's
+   Courant number (C = 0.41, dt proportional to dx); and the weakly
+   compressible baseline (paper/chapters/wcsph.md). In make reproduce the
+   baseline runs at 3.5 and 2.5 mm only (its step is the acoustic one, 16
+   times smaller), the three free-surface configurations at 3.5, 2.5 and
+   1.75 mm, and the half-spacing faces from 2.5 mm (at 3.5 mm the plate is
+   4 spacings, which that reading refuses); `isph sweep` runs the rest.
    OUT/speed_accuracy/points.csv (one row a point), orders.csv (the fit per
    configuration), vof_mesh.csv.
 2. *Against the time step* (accuracy_gate_dt_3.5mm.json,
@@ -48,17 +51,19 @@ convergence says whether it does.
    level against the VOF's at the last time. OUT/speed_accuracy/courant.csv
    and courant_lines.gp (the lines' names, for the figure).
 3. *The orifice* of Fig. 10 (accuracy_orifice.json): projection 1 at the
-   four spacings, C = 0.41, its surface at 0.14 s against the 1.25 mm VOF
-   of the orifice. That reference is of the 3.5 mm lattice's geometry
-   (errata E-18), not the physical one, so its fitted order is not an order
-   of convergence to the physical flow (the report says so).
-   OUT/speed_accuracy/orifice.csv.
+   four spacings, C = 0.41, its surface at 0.14 s against the finest VOF
+   of the physical orifice (orifice_physical_*), and, as a diagnostic,
+   against orifice_1.25mm, the VOF of the 3.5 mm lattice's geometry that
+   Fig. 10 is compared with (errata E-18). OUT/speed_accuracy/orifice.csv.
+4. and 5. *The dry-bed dam break and the tank at rest*:
+   targets_speed_accuracy_scenes.cpp.
 
 Each point runs alone on one OpenMP thread, so its wall time is its cost;
 the machine and load are written beside the numbers. Error: the RMS
 difference of the surface profiles (the measure of Table 2,
 profile_rms_difference) at 0.04, 0.10 and 0.14 s, and their mean.
-Quick mode (--quick): 1 at dx = 3.5 and 2.5 mm to 0.04 s; 2 at C = 0.2,
+Quick mode (--quick): 1 at dx = 3.5 and 2.5 mm to 0.04 s (the half-spacing
+faces at 2.5 and 1.75 mm); 2 at C = 0.2,
 0.41, 0.82, 1.63 to 0.04 s; 3 at 3.5 and 2.5 mm (to 0.14 s: the only time
 of the orifice's reference).
 */

@@ -155,6 +155,11 @@ const std::vector<Key>& keys() {
        "ppe_atmospheric; errata E-21)"},
       {"run.penetration_limit", 0, "-", Kind::Integer, "fluid particles allowed inside walls before the run fails", {0, 1e9}},
       {"run.outside_limit", 0, "-", Kind::Integer, "fluid particles allowed outside the domain (not through the outflow) before the run fails", {0, 1e9}},
+      // 1e-5 of a 1 ms cap is 10 ns: the CFL step of a particle at 170 km/s
+      // at dx = 3.5 mm. The runs that blew up shrank their steps to 1e-10 s
+      // and went on for thousands of steps (errata E-23).
+      {"run.min_step_fraction", 1.0e-5, "-", Kind::Number,
+       "a step shorter than this fraction of numerics.dt fails the run as a blow-up (0: no bound)", {0, 1}},
       {"run.max_steps", 10000000, "-", Kind::Integer,
        "largest number of steps a run may take: end_time / dt above it is refused, and a CFL step that shrinks until it is reached fails the run",
        {1, 1e12}},
@@ -625,6 +630,7 @@ SceneSetup build_setup(const Scene& s) {
   p.time.adaptive = p.time.alpha > 0;
   p.penetration_limit = s.values.at("run.penetration_limit").get<std::size_t>();
   p.outside_limit = s.values.at("run.outside_limit").get<std::size_t>();
+  p.min_step = s.number("run.min_step_fraction") * s.number("numerics.dt");
   p.detectors.action = detector_action_from_name(s.text("detectors.action"));
   p.detectors.depth = s.number("geometry.depth");
   p.detectors.speed_factor = s.number("detectors.speed_factor");

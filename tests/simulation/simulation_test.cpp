@@ -208,6 +208,35 @@ TEST(Simulation, UnstableTimeStepEndsInRunFailure) {
   EXPECT_TRUE(failed);
 }
 
+// Property: a step shorter than min_step ends the run as a blow-up, naming
+// the bound and the fastest particle; a step at the bound or above does
+// not. A CFL step (alpha 0.25) in a tank at rest is the cap until a
+// particle moves: one particle kicked to 10 m/s makes the next step
+// 0.25 dx / 10 m/s = 87.5 us, below a bound of 0.1 ms and above 0.01 ms.
+TEST(Simulation, AStepBelowTheBoundEndsTheRunAsABlowUp) {
+  for (const Real bound : {1.0e-4, 1.0e-5}) {
+    IsphParameters p;
+    p.time.adaptive = true;
+    p.time.alpha = 0.25;
+    p.min_step = bound;
+    Simulation sim = small_tank(p);
+    auto& s = sim.particles();
+    std::size_t kicked = 0;
+    while (s.kind[kicked] != ParticleKind::Fluid) ++kicked;
+    s.vx[kicked] = 10.0;
+    try {
+      const StepReport r = sim.step();
+      EXPECT_LT(bound, r.dt);  // above the bound: the run goes on
+      EXPECT_LT(r.dt, 1.0e-4);
+    } catch (const RunFailure& e) {
+      EXPECT_EQ(bound, 1.0e-4) << e.what();  // only the higher bound stops it
+      EXPECT_EQ(e.kind(), FailureKind::BlowUp);
+      EXPECT_NE(std::string(e.what()).find("run.min_step_fraction"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("fastest, fluid particle"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Property: the projection is chosen by name; a wrong name is refused.
 TEST(Simulation, ProjectionIsChosenByName) {
   IsphParameters p;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerate the committed VOF references (gate and orifice, 2.5 and 1.25 mm,
 # of the lattice geometry and the physical one; the physical gate also at
-# 0.625 mm) with OpenFOAM's interFoam: about 50 minutes on one core. make reproduce
+# 0.625 mm; the physical dry-bed dam break at 2.5 and 1.25 mm) with
+# OpenFOAM's interFoam: about an hour on one core. make reproduce
 # never runs this; `make vof-references` (or this script) does, when asked.
 #
 #   verification/vof/regenerate_references.sh [WORK_DIR]
@@ -44,4 +45,9 @@ done
 # The physical orifice, the reference of the chart's orifice points.
 for cell in 0.0025 0.00125; do
   run_and_keep "physical orifice" orifice "$cell" orifice_physical VOF_GEOMETRY=physical
+done
+# The dry-bed dam break (the column without the gate), the reference of the
+# chart's dam-break points: 33 s and 5.4 min on one core.
+for cell in 0.0025 0.00125; do
+  run_and_keep "physical dam break" dam_break "$cell" dam_break_physical VOF_GEOMETRY=physical
 done

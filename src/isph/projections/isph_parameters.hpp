@@ -55,6 +55,10 @@ struct IsphParameters {
   /// Fluid particles allowed outside the flow domain (not through the
   /// outflow) before the run fails: water lost where it cannot go.
   std::size_t outside_limit = 0;
+  /// A step shorter than this [s] fails the run as a blow-up: the CFL,
+  /// force or acoustic limit then follows a particle at a speed or an
+  /// acceleration no flow of the scene has (0: no bound).
+  Real min_step = 0;
   /// An outflow: fluid particles beyond this x [m] leave the domain and are
   /// removed (counted, with their mass). Infinity: no outflow.
   Real outflow_x = std::numeric_limits<Real>::infinity();

@@ -236,6 +236,20 @@ void Simulation::check_state(const StepReport& r) const {
     }
     return where.str();
   };
+  if (r.dt < params_.min_step) {
+    std::size_t fastest = 0;
+    Real v2 = -1;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const Real w2 = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
+      if (s_.kind[i] == ParticleKind::Fluid && w2 > v2) v2 = w2, fastest = i;
+    }
+    std::ostringstream msg;
+    msg << std::setprecision(4) << "step " << r.step << " (t = " << r.t << " s): the time step fell to " << r.dt
+        << " s, below run.min_step_fraction x numerics.dt = " << params_.min_step
+        << " s: the run has blown up; the fastest, fluid particle " << fastest << ", at (" << s_.x[fastest] << ", "
+        << s_.y[fastest] << ") m moving at " << std::sqrt(std::max<Real>(v2, 0)) << " m/s";
+    throw RunFailure(FailureKind::BlowUp, msg.str());
+  }
   if (r.outside_domain > params_.outside_limit) {
     std::ostringstream msg;
     msg << "step " << r.step << " (t = " << r.t << " s): " << r.outside_domain
