@@ -12,15 +12,15 @@ Where the solid's *face* lies relative to its wall particles is a choice
 dimensions are measured from:
 - `wall_line` (the default, the reading of the reproduction): the face is
   the line of the wall particles. The origin is (0, 0), the upstream wall
-  and the bed at x = 0 and y = 0, and a tank of N = L / dx fluid columns is
-  L + dx wide between its wall lines: at dx = 3.5 mm the tank of §6.1 is
-  3.5 mm longer than 0.15 m and its water, N rows and half a spacing above
-  the top one, 1.75 mm deeper (E-18).
+  and the bed at x = 0 and y = 0, and a tank of N = round(L / dx) fluid
+  columns is (N + 1) dx wide between its wall lines, its water of M rows
+  (M + 1/2) dx deep: at dx = 3.5 mm the tank of §6.1 is 0.154 m long and
+  its water 0.15225 m deep (E-18).
 - `half_spacing`: the face lies half a spacing from the wall particles on
   the water's side, so that the fluid particles' volumes (dx^2 each) tile
   the scene's dimensions. The origin is (-dx/2, -dx/2): the upstream wall
-  line at x = -dx/2, its face at 0; N = L / dx columns fill 0 <= x <= L
-  and N = H / dx rows fill 0 <= y <= H. Every face of the gate follows the
+  line at x = -dx/2, its face at 0; N columns fill 0 <= x <= N dx and M
+  rows 0 <= y <= M dx, the scene's L and H to the lattice's rounding. Every face of the gate follows the
   same rule: the plate's wall lines half a spacing inside its faces (one
   node fewer across it), the lip's and the orifice's upper edge's one node
   higher, so that the faces land where the scene puts them, to the
