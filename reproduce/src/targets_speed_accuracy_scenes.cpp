@@ -133,7 +133,8 @@ void dam_break_chart(Context& ctx, const fs::path& dir) {
       << " %;";
     if (cell == 0.0025) ctx.book->record("speed_accuracy", "dam_vof_2.5mm_rms_mm", 1000 * rms);
   }
-  r << (vof_fit.size() >= 2 ? " observed order " + fixed(fitted_order(vof_fit), 2) : std::string(" (one mesh only)"))
+  r << (vof_fit.size() >= 2 ? " observed order " + fixed(fitted_order(vof_fit), 2)
+                            : std::string(" (one coarser mesh: no observed order from one pair)"))
     << ". ";
   write_csv(dir / "dam_break_vof_mesh.csv",
             "dam break: VOF meshes against " + ref + " at t = " + fixed(times.back(), 2) + " s",
