@@ -89,6 +89,10 @@ nlohmann::json run_alone(const SweepSpec& spec, const fs::path& out) {
   return sweep;
 }
 
+std::string alone_setting(const Context& ctx, const nlohmann::json& sweep) {
+  return "1 OpenMP thread, one point at a time; " + ctx.machine + "; " + sweep_load_range(sweep);
+}
+
 std::string outcome(const Point& p) {
   if (p.completed) return std::isfinite(p.mean_rms) ? fixed(1000 * p.mean_rms, 2) + " mm" : std::string("no surface");
   return p.status + (p.failure.empty() ? std::string() : ": " + p.failure + " at " + fixed(p.reached, 3) + " s");

@@ -57,6 +57,9 @@ struct Point {
 /// cost) into OUT/sweeps/NAME; the summary (sweep.json).
 [[nodiscard]] nlohmann::json run_alone(const SweepSpec& spec, const fs::path& out);
 
+/// How a sweep run by run_alone was timed: one thread, the machine, the load.
+[[nodiscard]] std::string alone_setting(const Context& ctx, const nlohmann::json& sweep);
+
 /// A point's error in mm, or why it has none.
 [[nodiscard]] std::string outcome(const Point& p);
 

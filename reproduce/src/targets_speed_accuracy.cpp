@@ -358,7 +358,7 @@ void orifice_chart(Context& ctx, const fs::path& dir) {
     fit.emplace_back(p.dx, p.mean_rms);
     points.push_back(std::move(p));
   }
-  const std::string setting = "1 OpenMP thread, one point at a time; " + ctx.machine + "; " + sweep_load_range(sweep);
+  const std::string setting = alone_setting(ctx, sweep);
   write_csv(dir / "orifice.csv", "orifice (Fig. 10), projection 1, C = 0.41: surface RMS at 0.14 s against " + ref +
                                      " (VOF of the physical geometry) and against " + lattice_ref +
                                      " (of the 3.5 mm lattice geometry, errata E-18); " + setting,
@@ -460,7 +460,7 @@ void speed_accuracy(Context& ctx) {
     points.push_back(std::move(p));
   }
   std::ostringstream setting;
-  setting << "1 OpenMP thread, one point at a time; " << ctx.machine << "; " << sweep_load_range(sweep);
+  setting << alone_setting(ctx, sweep);
   std::vector<std::string> names = {"method", "dx", "particles", "steps", "wall_s", "us_per_particle_step"};
   for (const double t : times) names.push_back("rms_" + fixed(t, 2));
   names.push_back("rms_mean");

@@ -164,7 +164,7 @@ void dam_break_chart(Context& ctx, const fs::path& dir) {
     front_last.push_back(last);
     points.push_back(std::move(p));
   }
-  const std::string setting = "1 OpenMP thread, one point at a time; " + ctx.machine + "; " + sweep_load_range(sweep);
+  const std::string setting = alone_setting(ctx, sweep);
   std::vector<std::vector<double>> rows;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
@@ -269,7 +269,7 @@ void tank_chart(Context& ctx, const fs::path& dir) {
     return f.p.empty() ? NAN : std::sqrt(sum2 / static_cast<double>(f.p.size())) / (rho_g * depth);
   };
   std::vector<Point> points;
-  std::vector<double> physical, lattice;
+  std::vector<double> lattice;  // the error against the lattice's surface (the physical one: Point::mean_rms)
   for (std::size_t k = 0; k < spec.points.size(); ++k) {
     Point p = measure(sweep["points"][k], sweep_dir, {}, {});
     p.dx_label = sweep["points"][k]["labels"]["H/dx"].get<std::string>();
@@ -283,16 +283,15 @@ void tank_chart(Context& ctx, const fs::path& dir) {
       e_lattice = error(f, y_s);
     }
     p.mean_rms = e;  // the chart's error of this scene
-    physical.push_back(e);
     lattice.push_back(e_lattice);
     points.push_back(std::move(p));
   }
-  const std::string setting = "1 OpenMP thread, one point at a time; " + ctx.machine + "; " + sweep_load_range(sweep);
+  const std::string setting = alone_setting(ctx, sweep);
   std::vector<std::vector<double>> rows;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Point& p = points[k];
     rows.push_back({static_cast<double>(spec.points[k].position[0]), p.dx, depth / p.dx, p.particles, p.steps, p.wall,
-                    p.us, p.completed ? 1.0 : 0.0, physical[k], lattice[k]});
+                    p.us, p.completed ? 1.0 : 0.0, p.mean_rms, lattice[k]});
   }
   write_csv(dir / "tank.csv",
             "tank at rest: RMS of P - rho0 g (y_s - y) over the fluid at t = " + fixed(end, 2) +
@@ -317,8 +316,8 @@ void tank_chart(Context& ctx, const fs::path& dir) {
     for (std::size_t k = 0; k < points.size(); ++k) {
       if (points[k].method != methods[m]) continue;
       pts.push_back(&points[k]);
-      pct.push_back(100 * physical[k]);
-      fit.emplace_back(points[k].dx, physical[k]);
+      pct.push_back(100 * points[k].mean_rms);
+      fit.emplace_back(points[k].dx, points[k].mean_rms);
     }
     if (pts.empty()) continue;
     const double order = fitted_order(fit);
@@ -338,7 +337,7 @@ void tank_chart(Context& ctx, const fs::path& dir) {
       }
       const Point* shown = ctx.quick ? pts.back() : at43;
       const auto at = shown ? static_cast<std::size_t>(shown - points.data()) : 0;
-      ctx.book->record("speed_accuracy", ids[m] + "_error_43_pct", shown ? 100 * physical[at] : NAN);
+      ctx.book->record("speed_accuracy", ids[m] + "_error_43_pct", shown ? 100 * shown->mean_rms : NAN);
       if (m <= 1 || m == 5) {
         ctx.book->record("speed_accuracy", ids[m] + "_lattice_error_43_pct", shown ? 100 * lattice[at] : NAN);
         ctx.book->record("speed_accuracy", ids[m] + "_order", order);
