@@ -58,7 +58,7 @@ add_executable(isph-demo cli/demo.cpp)
 target_link_libraries(isph-demo PRIVATE isph isph_flags)
 
 # Scene files (JSON) -> runs: the layer above the ISPH step.
-add_library(isph_scene scene/scene.cpp scene/run_scene.cpp scene/checkpoint.cpp scene/sweep.cpp scene/plan.cpp io/output.cpp)
+add_library(isph_scene scene/scene.cpp scene/run_scene.cpp scene/checkpoint.cpp scene/sweep.cpp scene/plan.cpp scene/domain_reach.cpp io/output.cpp)
 target_include_directories(isph_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isph_scene PUBLIC isph nlohmann_json::nlohmann_json PRIVATE isph_flags)
 set_source_files_properties(scene/run_scene.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -165,6 +165,39 @@ int info(const Args& a) {
                 to_string(face), x0, x1, x1 - x0, scene.number("geometry.tank_length"), top - bed,
                 scene.number("geometry.depth"));
   }
+  if (domain_lay_from_name(scene.text("domain.lay")) == DomainLay::Reach) {
+    // What domain.lay = reach left out, and why (src/scene/domain_reach.hpp).
+    const DomainReach& r = s.reach;
+    std::printf("domain: laid by reach: the water moves at most 2 sqrt(g H) = %.3g m/s (Ritter's front) x %g s = "
+                "%.3g m from ", r.speed, s.end_time, r.distance);
+    if (s.is_gate) std::printf("its edge (x = %.4g m) and ", r.water_edge);
+    std::printf("its surface (y = %.4g m)", r.water_top);
+    if (!r.cut()) {
+      std::printf("; the scene's solids end within it: nothing left out\n");
+    } else {
+      std::vector<std::string> as_written = a.sets;
+      as_written.emplace_back("domain.lay=scene");
+      double left_out = 0;
+      if (need.particles < kLayToCountBelow) {
+        left_out = static_cast<double>(prepare_scene(a.scene, as_written).particles.size()) - particles;
+      } else {
+        left_out = particle_count_bound(build_setup(load_scene(a.scene, as_written)).geometry) -
+                   particle_count_bound(s.geometry);
+      }
+      std::printf(";\n  left out: %s%.0f wall and dummy particles:", need.particles < kLayToCountBelow ? "" : "about ",
+                  left_out);
+      if (r.laid_bed_end < r.scene_bed_end) {
+        std::printf(" the bed past x = %.4g m (the scene's ends at %.4g m)%s", r.laid_bed_end, r.scene_bed_end,
+                    r.end_wall_left_out ? " and its end wall" : "");
+      }
+      if (r.laid_top < r.scene_top) {
+        std::printf("%s the solids above y = %.4g m (the scene's rise to %.4g m)", r.laid_bed_end < r.scene_bed_end ? ";" : "",
+                    r.laid_top, r.scene_top);
+      }
+      std::printf(";\n  a fluid particle %s fails the run (domain.lay = scene lays it all)\n",
+                  reach_bound_text(r.x, r.y).c_str());
+    }
+  }
   std::printf("dx = %g m, h = %g m, dt = %g s%s\n", dx, s.params.h(), dt,
               wcsph                   ? " (cap; the explicit limits below)"
               : s.params.time.adaptive ? " (cap; CFL-adaptive)"

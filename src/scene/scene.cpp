@@ -61,6 +61,9 @@ const std::vector<Key>& keys() {
        "where a solid's face lies: wall_line (the line of its wall particles, the reproduction's reading) or "
        "half_spacing (half a spacing from them on the water's side: the particles' volumes tile the scene's "
        "dimensions; errata E-25)"},
+      {"domain.lay", "reach", "-", Kind::Text,
+       "reach: the solids laid only as far as the water can reach by end_time (Ritter's front 2 sqrt(g H), "
+       "src/scene/domain_reach.hpp; a particle past it fails the run); scene: as the scene states them"},
       {"walls.no_slip", true, "-", Kind::Bool, "no-slip walls (viscous term sees the walls at rest); false: free slip"},
       // D is a squared speed (of order g H); 1e4 m^2/s^2 is a 100 m/s push.
       {"walls.repulsion_D", 1.0, "m^2/s^2", Kind::Number, "strength D of the repulsive force [Monaghan1994] (E-08)", {0, 1e4}},
@@ -404,6 +407,7 @@ void validate(const Scene& s, const Reporter& r) {
   check_name(r, "method.density_correction", s.text("method.density_correction"), density_correction_from_name);
   check_name(r, "method.free_surface", s.text("method.free_surface"), free_surface_criterion_from_name);
   check_name(r, "walls.face", s.text("walls.face"), solid_face_from_name);
+  check_name(r, "domain.lay", s.text("domain.lay"), domain_lay_from_name);
   check_name(r, "walls.repulsion_from", s.text("walls.repulsion_from"), repulsion_from_name);
   check_name(r, "walls.penetrated", s.text("walls.penetrated"), penetration_response_from_name);
   check_name(r, "method.free_surface_pressure", s.text("method.free_surface_pressure"), free_surface_pressure_from_name);
@@ -648,6 +652,9 @@ SceneSetup build_setup(const Scene& s) {
 
   out.is_gate = s.text("geometry.kind") == "gate";
   const SolidFace face = solid_face_from_name(s.text("walls.face"));
+  // domain.lay = reach (domain_reach.hpp): the solids only as far as the water can go by end_time.
+  const bool by_reach = domain_lay_from_name(s.text("domain.lay")) == DomainLay::Reach;
+  const Real support = 2 * p.h();  // the cubic spline's support radius
   if (out.is_gate) {
     GateDimensions& d = out.gate;
     d.tank_length = s.number("geometry.tank_length");
@@ -664,6 +671,9 @@ SceneSetup build_setup(const Scene& s) {
     d.end_wall = s.flag("channel.end_wall");
     d.end_wall_height = s.number("channel.end_wall_height");
     d.face = face;
+    if (by_reach) {
+      out.reach = lay_gate_by_reach(d, p.dx, support, p.fluid.g.y, out.end_time);
+    }
     try {
       out.geometry = gate_geometry(d, p.dx);
     } catch (const std::invalid_argument& e) {
@@ -674,10 +684,17 @@ SceneSetup build_setup(const Scene& s) {
     // No end wall: the bed ends in an outflow; particles past it are removed.
     if (!d.end_wall) p.outflow_x = out.stations.bed_end + 2 * p.dx;
   } else {
-    out.geometry = tank_geometry(s.number("geometry.tank_length"), s.number("geometry.depth"),
-                                 s.number("geometry.wall_height"), p.dx, face);
+    Real wall_height = s.number("geometry.wall_height");
+    if (by_reach) {
+      out.reach = lay_tank_by_reach(s.number("geometry.depth"), wall_height, p.dx, face, support, p.fluid.g.y,
+                                    out.end_time);
+    }
+    out.geometry = tank_geometry(s.number("geometry.tank_length"), s.number("geometry.depth"), wall_height, p.dx,
+                                 face);
     out.stations.bed_end = out.geometry.origin.x + (out.geometry.flow.a1 + 1) * p.dx;
   }
+  p.reach_x = out.reach.x;
+  p.reach_y = out.reach.y;
   const double limit = memory_limit_mib(s);
   const ResourceEstimate need = estimate_resources(out);
   if (need.mebibytes > limit) {

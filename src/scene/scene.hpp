@@ -30,6 +30,7 @@ an unknown method name.
 
 #include "isph/boundaries/geometry.hpp"
 #include "isph/projections/isph_parameters.hpp"
+#include "scene/domain_reach.hpp"
 
 namespace isph {
 
@@ -83,6 +84,7 @@ struct SceneSetup {
   std::vector<Real> output_times;
   Real jitter = 0;         ///< numerics.jitter, in dx
   std::uint64_t seed = 1;  ///< numerics.seed
+  DomainReach reach;       ///< domain.lay = reach: the bound and what it cut (nothing cut: infinite bounds)
 };
 /// Build what the scene describes (nothing is laid yet). Throws SceneError
 /// naming numerics.dx and run.memory_limit_mib when the run would need more

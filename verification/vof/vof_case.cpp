@@ -138,7 +138,12 @@ int write_case(const std::string& scene_path, const fs::path& dir, double cell, 
     throw std::invalid_argument("--geometry: lattice or physical, not " + geometry);
   }
   const bool physical = geometry == "physical";
-  const Scene scene = load_scene(scene_path, sets);
+  // The VOF mesh is the scene as written: its cells are not particles, and
+  // the reference must not depend on the end time of one ISPH run
+  // (domain.lay = reach would shorten the bed, src/scene/domain_reach.hpp).
+  std::vector<std::string> as_written = sets;
+  as_written.emplace_back("domain.lay=scene");
+  const Scene scene = load_scene(scene_path, as_written);
   const SceneSetup setup = build_setup(scene);
   if (!setup.is_gate) throw SceneError(scene_path + ": geometry.kind: the VOF case needs a gate scene");
   const GateDimensions& d = setup.gate;

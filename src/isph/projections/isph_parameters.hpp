@@ -7,6 +7,7 @@ files (src/scene/scene.hpp) fill this structure.
 */
 #pragma once
 
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -62,11 +63,28 @@ struct IsphParameters {
   /// An outflow: fluid particles beyond this x [m] leave the domain and are
   /// removed (counted, with their mass). Infinity: no outflow.
   Real outflow_x = std::numeric_limits<Real>::infinity();
+  /// The reach the domain was laid for (src/scene/domain_reach.hpp): a
+  /// fluid particle past x = reach_x or above y = reach_y fails the run,
+  /// for the solids beyond were not laid. Infinity: the scene's own domain.
+  Real reach_x = std::numeric_limits<Real>::infinity();
+  Real reach_y = std::numeric_limits<Real>::infinity();
   /// The measured failure detectors: limits, and whether they stop the run.
   DetectorParameters detectors;
 
   [[nodiscard]] Real h() const { return h_over_dx * dx; }
   [[nodiscard]] Real eta() const { return eta_over_h * h(); }
 };
+
+/// "past x = X m", "above y = Y m" or both: the finite bounds of a reach
+/// (IsphParameters::reach_x, reach_y), for messages.
+[[nodiscard]] inline std::string reach_bound_text(Real x, Real y) {
+  char buf[96];
+  const bool fx = x < std::numeric_limits<Real>::infinity(), fy = y < std::numeric_limits<Real>::infinity();
+  if (fx && fy) std::snprintf(buf, sizeof buf, "past x = %.4g m or above y = %.4g m", x, y);
+  else if (fx) std::snprintf(buf, sizeof buf, "past x = %.4g m", x);
+  else if (fy) std::snprintf(buf, sizeof buf, "above y = %.4g m", y);
+  else std::snprintf(buf, sizeof buf, "anywhere (no reach)");
+  return buf;
+}
 
 }  // namespace isph

@@ -257,6 +257,23 @@ void Simulation::check_state(const StepReport& r) const {
         << params_.outside_limit << ")" << first_where([&](std::size_t i) { return outside_domain(i); });
     throw RunFailure(FailureKind::LeftDomain, msg.str());
   }
+  // The domain was laid for the water's reach (src/scene/domain_reach.hpp):
+  // past it there are no solids, and the bound that set it has not held.
+  auto past_reach = [&](std::size_t i) {
+    return s_.kind[i] == ParticleKind::Fluid && (s_.x[i] > params_.reach_x || s_.y[i] > params_.reach_y);
+  };
+  if (std::isfinite(params_.reach_x) || std::isfinite(params_.reach_y)) {
+    std::size_t past = 0;
+    for (std::size_t i = 0; i < s_.size(); ++i) past += past_reach(i) ? 1 : 0;
+    if (past > 0) {
+      std::ostringstream msg;
+      msg << std::setprecision(4) << "step " << r.step << " (t = " << r.t << " s): " << past
+          << " fluid particles are " << reach_bound_text(params_.reach_x, params_.reach_y)
+          << ", the reach the domain was laid for (domain.lay = reach: Ritter's front 2 sqrt(g H) for end_time)"
+          << first_where(past_reach) << "; this flow outruns the bound: run it with domain.lay = scene";
+      throw RunFailure(FailureKind::LeftDomain, msg.str());
+    }
+  }
   if (r.penetrations > params_.penetration_limit) {
     std::ostringstream msg;
     msg << "step " << r.step << " (t = " << r.t << " s): " << r.penetrations

@@ -14,6 +14,8 @@ the state and refuses to go on from a broken one:
 - a PPE that is singular or does not converge (from the solver);
 - a step shorter than `min_step` (run.min_step_fraction of numerics.dt):
   the step's limits then follow a particle no flow of the scene moves like;
+- a fluid particle past the reach the domain was laid for (`reach_x`,
+  `reach_y`: src/scene/domain_reach.hpp), where no solid was laid;
 - fluid lost or made: the fluid particles inside plus those removed
   through the outflow must stay the initial count, and their mass the
   initial mass (to the rounding of the two sums, (N + 1) eps relative).
