@@ -265,8 +265,13 @@ int plan(const Args& a) {
   std::printf("plan for %s: accuracy.surface_rms = %.3g mm (mean surface RMS from the physical flow at t =", a.scene.c_str(),
               1000 * p.target);
   for (const auto& t : chart["times"]) std::printf(" %g", t.get<double>());
-  std::printf(" s)\ncheapest measured: %s at dx = %.3g mm: %.3g mm in %.3g s, %.3g us per particle-step\n",
+  std::printf(" s)\nplanned: %s at dx = %.3g mm: %.3g mm in %.3g s, %.3g us per particle-step\n",
               p.method.c_str(), 1000 * p.dx, 1000 * p.rms, p.wall_s, p.us_per_particle_step);
+  if (!p.cheapest_method.empty()) {
+    std::printf("  (the cheapest, %s, %.3g mm in %.3g s, is within %.0f %% of its cost, the noise of one run: the more "
+                "exact is taken)\n",
+                p.cheapest_method.c_str(), 1000 * p.cheapest_rms, p.cheapest_wall_s, 100 * kCostNoise);
+  }
   std::printf("  (%zu of %zu measured configurations meet the target; measured on %s scene, %s)\n", p.met, p.measured,
               chart.value("scene", "?").c_str(), p.machine.c_str());
   std::printf("run it: isph run %s", a.scene.c_str());

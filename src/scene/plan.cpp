@@ -56,6 +56,21 @@ Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std:
     ++plan.met;
     if (best == nullptr || wall < (*best)["wall_s"].get<double>()) best = &p;
   }
+  // Within the noise of the cheapest one's cost, the most exact (kCostNoise).
+  if (best != nullptr) {
+    const nlohmann::json* cheapest = best;
+    const double ceiling = (1 + kCostNoise) * (*cheapest)["wall_s"].get<double>();
+    for (const auto& p : chart["points"]) {
+      const double rms = number_or_nan(p, "rms_mean"), wall = number_or_nan(p, "wall_s");
+      if (!std::isfinite(rms) || !std::isfinite(wall) || rms > target || wall > ceiling) continue;
+      if (rms < (*best)["rms_mean"].get<double>()) best = &p;
+    }
+    if (best != cheapest) {
+      plan.cheapest_method = (*cheapest)["method"];
+      plan.cheapest_wall_s = (*cheapest)["wall_s"];
+      plan.cheapest_rms = (*cheapest)["rms_mean"];
+    }
+  }
   if (best == nullptr) {
     std::ostringstream o;
     o << scene.source << ": accuracy.surface_rms = " << mm(target) << ": no measured configuration of " << chart_name

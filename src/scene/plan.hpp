@@ -35,6 +35,14 @@ class PlanError : public std::runtime_error {
 
 inline constexpr int kChartSchema = 1;
 
+/// Two measured points whose wall times differ by less than this fraction
+/// cost the same as far as the chart knows: a single run's wall time moves
+/// by about that much from run to run on one idle core (the dam break of
+/// the performance target, the same binary three times in one script:
+/// 3.44-4.31 s). Between such points the plan takes the more exact, so that
+/// the noise of one reproduction does not pick the configuration.
+inline constexpr double kCostNoise = 0.10;
+
 struct Plan {
   std::string method;                  ///< the configuration's label in the chart
   std::vector<std::string> overrides;  ///< --set arguments that make it from the chart's scene
@@ -45,10 +53,15 @@ struct Plan {
   std::vector<std::string> differences;
   std::string machine;
   std::size_t met = 0, measured = 0;   ///< points that met the target, of all
+  /// The cheapest point that met the target, when the plan took a more exact
+  /// one within kCostNoise of its cost (else empty).
+  std::string cheapest_method;
+  double cheapest_wall_s = 0, cheapest_rms = 0;
 };
 
 /// The cheapest point of `chart` whose mean surface RMS is at most the
-/// scene's accuracy.surface_rms. Throws PlanError naming the key or the
+/// scene's accuracy.surface_rms (of the points within kCostNoise of the
+/// cheapest one's wall time, the most exact). Throws PlanError naming the key or the
 /// chart (`chart_name`) when there is no target, the chart's schema is not
 /// this binary's, or no point meets it.
 [[nodiscard]] Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std::string& chart_name);

@@ -49,6 +49,25 @@ TEST(Plan, TheCheapestPointThatMeetsTheTarget) {
   EXPECT_EQ(loose.method, "a");
 }
 
+// Property: of the points that meet the target within kCostNoise of the
+// cheapest one's cost, the plan takes the most exact and names the
+// cheapest; a point just beyond the margin is not taken.
+TEST(Plan, WithinTheNoiseOfTheCheapestCostTheMoreExactPoint) {
+  nlohmann::json c = chart();
+  // c (2.0 s, 2.1 mm) is the cheapest that meets 2.5 mm; e costs 8 % more
+  // and is more exact; f is more exact still and costs 12 % more.
+  c["points"].push_back({{"method", "e"}, {"dx", 0.0025}, {"overrides", {"numerics.dx=0.0025"}}, {"wall_s", 2.16},
+                         {"rms_mean", 0.0018}});
+  c["points"].push_back({{"method", "f"}, {"dx", 0.0025}, {"overrides", {"numerics.dx=0.0025"}}, {"wall_s", 2.24},
+                         {"rms_mean", 0.0012}});
+  const Plan p = plan_from_chart(load_scene(kGate, {"accuracy.surface_rms=0.0025"}), c, "chart.json");
+  EXPECT_EQ(p.method, "e");
+  EXPECT_EQ(p.cheapest_method, "c");
+  EXPECT_DOUBLE_EQ(p.cheapest_wall_s, 2.0);
+  const Plan plain = plan_from_chart(load_scene(kGate, {"accuracy.surface_rms=0.0025"}), chart(), "chart.json");
+  EXPECT_TRUE(plain.cheapest_method.empty()) << "b costs 50 % more than c: not within the noise";
+}
+
 TEST(Plan, AnotherGeometryIsNamedAsAnExtrapolation) {
   const Plan p = plan_from_chart(load_scene(kGate, {"accuracy.surface_rms=0.005", "gate.opening=0.03"}), chart(),
                                  "chart.json");

@@ -145,6 +145,13 @@ int write_case(const std::string& scene_path, const fs::path& dir, double cell, 
   as_written.emplace_back("domain.lay=scene");
   const Scene scene = load_scene(scene_path, as_written);
   const SceneSetup setup = build_setup(scene);
+  if (!physical && setup.gate.face == SolidFace::HalfSpacing) {
+    // The lattice VOF puts its walls on the lattice's wall lines (the faces
+    // of walls.face = wall_line). Half-spacing faces lie where the scene's
+    // dimensions do, to the lattice's rounding: that is the physical VOF.
+    throw SceneError(scene_path + ": walls.face = half_spacing: --geometry lattice meshes the walls on the wall "
+                     "particles' lines, not on these faces; use --geometry physical, where these faces are");
+  }
   if (!setup.is_gate) throw SceneError(scene_path + ": geometry.kind: the VOF case needs a gate scene");
   const GateDimensions& d = setup.gate;
   const double dx = setup.params.dx;
