@@ -38,12 +38,16 @@ ParticleSet state_within_step(const StepStart& start, const ParticleSet& end, do
 }
 
 void write_atomically(const std::filesystem::path& path, const std::string& content) {
+  write_atomically(path, [&](std::ostream& out) { out << content; });
+}
+
+void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << content;
+    write(out);
     out.flush();
     if (!out) throw std::runtime_error("writing " + tmp.string() + " failed (disk full?)");
   }
@@ -60,6 +64,12 @@ std::string comment_line(const std::string& provenance) {
 
 std::string vtk_polydata(const ParticleSet& s, double time, const std::string& provenance) {
   std::ostringstream o;
+  write_vtk_polydata(o, s, time, provenance);
+  return std::move(o).str();
+}
+
+void write_vtk_polydata(std::ostream& o, const ParticleSet& s, double time, const std::string& provenance) {
+  const auto precision = o.precision();
   o << std::setprecision(9);
   const std::size_t n = s.size();
   o << "<?xml version=\"1.0\"?>\n";
@@ -91,7 +101,7 @@ std::string vtk_polydata(const ParticleSet& s, double time, const std::string& p
   o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"free_surface\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) o << static_cast<int>(s.free_surface[i]) << '\n';
   o << "</DataArray>\n</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-  return o.str();
+  o.precision(precision);
 }
 
 std::string pvd_series(const std::vector<std::pair<double, std::string>>& entries) {
@@ -118,13 +128,19 @@ std::string surface_csv(const SurfaceProfile& profile, double time, const std::s
 
 std::string particles_csv(const ParticleSet& s, double time, const std::string& provenance) {
   std::ostringstream o;
+  write_particles_csv(o, s, time, provenance);
+  return std::move(o).str();
+}
+
+void write_particles_csv(std::ostream& o, const ParticleSet& s, double time, const std::string& provenance) {
+  const auto precision = o.precision();
   o << std::setprecision(9) << comment_line(provenance) << "# particles at t = " << time
     << " s; kind 0 fluid, 1 wall, 2 dummy; SI units\nx,y,vx,vy,p,rho,kind,free_surface\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
     o << s.x[i] << ',' << s.y[i] << ',' << s.vx[i] << ',' << s.vy[i] << ',' << s.p[i] << ',' << s.rho[i]
       << ',' << static_cast<int>(s.kind[i]) << ',' << static_cast<int>(s.free_surface[i]) << '\n';
   }
-  return o.str();
+  o.precision(precision);
 }
 
 }  // namespace isph

@@ -9,6 +9,9 @@ a half-written file, only complete earlier ones.
 */
 #pragma once
 
+#include <functional>
+#include <ostream>
+
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -44,6 +47,9 @@ struct StepStart {
 /// Write `content` to `path` through a temporary file and a rename.
 /// Throws std::runtime_error naming the path on failure.
 void write_atomically(const std::filesystem::path& path, const std::string& content);
+/// The same for content streamed by `write` into the temporary file (a
+/// large file need not be held in memory first).
+void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
 /// VTK XML PolyData (ASCII) of all particles: position, velocity,
 /// pressure, density, kind (0 fluid, 1 wall, 2 dummy), free_surface.
@@ -51,6 +57,9 @@ void write_atomically(const std::filesystem::path& path, const std::string& cont
 /// goes into a comment, here and in the CSVs below, so that a file names
 /// what made it wherever it is copied.
 [[nodiscard]] std::string vtk_polydata(const ParticleSet& s, double time, const std::string& provenance = "");
+/// The same written to a stream (a run streams it to the file: at 1e6
+/// particles the text is about 100 MB).
+void write_vtk_polydata(std::ostream& out, const ParticleSet& s, double time, const std::string& provenance = "");
 
 /// A ParaView series (.pvd) of (time, file) entries.
 [[nodiscard]] std::string pvd_series(const std::vector<std::pair<double, std::string>>& entries);
@@ -60,5 +69,7 @@ void write_atomically(const std::filesystem::path& path, const std::string& cont
 
 /// CSV of all particles: x,y,vx,vy,p,rho,kind,free_surface (kind as in the VTK file).
 [[nodiscard]] std::string particles_csv(const ParticleSet& s, double time, const std::string& provenance = "");
+/// The same written to a stream.
+void write_particles_csv(std::ostream& out, const ParticleSet& s, double time, const std::string& provenance = "");
 
 }  // namespace isph

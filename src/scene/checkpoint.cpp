@@ -81,17 +81,21 @@ constexpr std::uint32_t kFormatVersion = 2;  // 2: the detectors' first trips
 
 using Matrix = PressurePoissonSolver::Matrix;
 
-// Appends the fields of the format table, in order.
+// Writes the fields of the format table, in order, to a stream, and keeps
+// the FNV-1a hash of every byte written: the checkpoint's last field. The
+// state is read where it lives and streamed out (at 1e6 particles a copy of
+// it and of the encoded bytes held 700 MB more than the run itself).
 class Writer {
  public:
+  explicit Writer(std::ostream& out) : out_(out) {}
   template <class T>
   void pod(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+    bytes(&v, sizeof v);
   }
   template <class T>
   void raw(const T* data, std::size_t n) {
-    out_.append(reinterpret_cast<const char*>(data), n * sizeof(T));
+    bytes(data, n * sizeof(T));
   }
   template <class T>
   void vec(const std::vector<T>& v) {
@@ -100,22 +104,35 @@ class Writer {
   }
   void str(const std::string& s) {
     pod(static_cast<std::uint32_t>(s.size()));
-    out_ += s;
+    bytes(s.data(), s.size());
   }
   void matrix(const Matrix& m) {
-    Matrix c = m;
-    c.makeCompressed();
-    pod<std::int64_t>(c.rows());
-    pod<std::int64_t>(c.cols());
-    pod<std::int64_t>(c.nonZeros());
-    raw(c.outerIndexPtr(), static_cast<std::size_t>(c.rows()) + 1);
-    raw(c.innerIndexPtr(), static_cast<std::size_t>(c.nonZeros()));
-    raw(c.valuePtr(), static_cast<std::size_t>(c.nonZeros()));
+    if (!m.isCompressed()) {  // the solver's matrices are; a copy only otherwise
+      Matrix c = m;
+      c.makeCompressed();
+      matrix(c);
+      return;
+    }
+    pod<std::int64_t>(m.rows());
+    pod<std::int64_t>(m.cols());
+    pod<std::int64_t>(m.nonZeros());
+    raw(m.outerIndexPtr(), static_cast<std::size_t>(m.rows()) + 1);
+    raw(m.innerIndexPtr(), static_cast<std::size_t>(m.nonZeros()));
+    raw(m.valuePtr(), static_cast<std::size_t>(m.nonZeros()));
   }
-  std::string take() { return std::move(out_); }
+  /// The checksum of everything written, appended as the last field.
+  void finish() {
+    const std::uint64_t sum = hash_;
+    out_.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+  }
 
  private:
-  std::string out_;
+  void bytes(const void* data, std::size_t n) {
+    hash_ = fnv1a64(data, n, hash_);
+    out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
+  }
+  std::ostream& out_;
+  std::uint64_t hash_ = kFnvOffsetBasis;
 };
 
 // Reads them back; every read is bounds-checked, and a failure names the field.
@@ -204,9 +221,12 @@ CheckpointOrigin current_origin(const Scene& scene) {
   return {scene_hash(scene), running_binary_hash(), suite_version(), suite_git_revision()};
 }
 
-std::string encode_checkpoint(const CheckpointOrigin& origin, const RunProgress& progress,
-                              const SimulationState& state) {
-  Writer w;
+namespace {
+// The state as a copy (SimulationState) or in place (SimulationStateView):
+// the same fields under the same names.
+template <class State>
+void encode(std::ostream& out, const CheckpointOrigin& origin, const RunProgress& progress, const State& state) {
+  Writer w(out);
   w.raw(kMagic, sizeof kMagic);
   w.pod(kFormatVersion);
   w.pod(origin.scene_hash);
@@ -247,7 +267,7 @@ std::string encode_checkpoint(const CheckpointOrigin& origin, const RunProgress&
   w.vec(map.solids_m);
   w.pod<double>(map.dx);
 
-  const PressurePoissonSolver::CarriedState& ppe = state.ppe;
+  const auto& ppe = state.ppe;
   w.pod<std::int64_t>(ppe.amg_rows);
   w.pod<std::int32_t>(ppe.amg_age);
   w.pod<std::int32_t>(ppe.amg_fresh_iterations);
@@ -260,11 +280,22 @@ std::string encode_checkpoint(const CheckpointOrigin& origin, const RunProgress&
       w.matrix(ppe.hierarchy.coarse_operators[l]);
     }
   }
-  std::string bytes = w.take();
-  const std::uint64_t sum = fnv1a64(bytes.data(), bytes.size());
-  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
-  return bytes;
+  w.finish();
 }
+}  // namespace
+
+std::string encode_checkpoint(const CheckpointOrigin& origin, const RunProgress& progress,
+                              const SimulationState& state) {
+  std::ostringstream out(std::ios::binary);
+  encode(out, origin, progress, state);
+  return std::move(out).str();
+}
+
+void encode_checkpoint(std::ostream& out, const CheckpointOrigin& origin, const RunProgress& progress,
+                       const SimulationStateView& state) {
+  encode(out, origin, progress, state);
+}
+
 
 Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source) {
   constexpr std::size_t kSum = sizeof(std::uint64_t);

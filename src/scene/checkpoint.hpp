@@ -71,6 +71,8 @@ checksums agree.
 */
 #pragma once
 
+#include <ostream>
+
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -129,6 +131,10 @@ inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 [[nodiscard]] std::string encode_checkpoint(const CheckpointOrigin& origin, const RunProgress& progress,
                                             const SimulationState& state);
+/// The same bytes streamed to `out` from the simulation's own state, with no
+/// copy of it (what a run writes).
+void encode_checkpoint(std::ostream& out, const CheckpointOrigin& origin, const RunProgress& progress,
+                       const SimulationStateView& state);
 /// Throws SceneError naming `source` and what is wrong (not a checkpoint,
 /// another format version, truncated, corrupt).
 [[nodiscard]] Checkpoint decode_checkpoint(const std::string& bytes, const std::string& source);

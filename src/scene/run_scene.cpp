@@ -145,8 +145,10 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
                                  suite_version() + " (git " + suite_git_revision() + ")";
   auto write_state = [&](const std::string& tag, const ParticleSet& state, double time) {
     const std::string name = "particles_" + tag + ".vtp";
-    write_atomically(dir / name, vtk_polydata(state, time, provenance));
-    write_atomically(dir / ("particles_" + tag + ".csv"), particles_csv(state, time, provenance));
+    // Streamed to the files: at 1e6 particles the two texts held 180 MB more than the run.
+    write_atomically(dir / name, [&](std::ostream& o) { write_vtk_polydata(o, state, time, provenance); });
+    write_atomically(dir / ("particles_" + tag + ".csv"),
+                     [&](std::ostream& o) { write_particles_csv(o, state, time, provenance); });
     series.emplace_back(time, name);
     write_atomically(dir / "particles.pvd", pvd_series(series));
     const SurfaceProfile profile = free_surface_profile(
@@ -206,7 +208,8 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
   std::size_t checkpoint_step = first_step;  // the step of the checkpoint on disk
   auto write_checkpoint = [&] {
     progress.wall_time = earlier_wall_time + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_atomically(dir / kCheckpointFile, encode_checkpoint(origin, progress, sim.state()));
+    write_atomically(dir / kCheckpointFile,
+                     [&](std::ostream& out) { encode_checkpoint(out, origin, progress, sim.state_view()); });
     checkpoint_step = sim.steps();
   };
   if (!resumed) write_checkpoint();  // step 0: a run stopped before its first output resumes from here

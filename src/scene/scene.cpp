@@ -548,11 +548,15 @@ std::string scene_key_table() {
 }
 
 double run_memory_mib(double particles) {
-  // Peak resident memory measured with /usr/bin/time -v at one thread: 1066
-  // bytes a particle for the tank at rest at 1.01e6 particles (multigrid;
-  // particles, neighbour list, PPE matrix and hierarchy, scratch), and more
-  // per particle below 1e5, where the program's fixed few MiB count.
-  return (1066.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
+  // Peak resident memory measured with /usr/bin/time -v at one thread, the
+  // tank at rest to four steps with outputs at the first and the last (the
+  // defaults: GMRES + multigrid; particles, neighbour list, PPE matrix and
+  // hierarchy, Krylov basis, the checkpoint and outputs streamed to disk):
+  // 1264, 1233 and 1225 bytes a particle at 1.05e5, 3.14e5 and 1.01e6
+  // particles, a slope of 1221 bytes and 4 MiB for the program. (Before the
+  // checkpoint and the particle files were streamed, each output held a
+  // copy of the state and of its text: 2180 bytes a particle at 1e5.)
+  return (1225.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
 }
 
 double memory_limit_mib(const Scene& scene) {

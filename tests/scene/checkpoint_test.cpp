@@ -7,6 +7,8 @@
 #include "scene/checkpoint.hpp"
 
 #include <gtest/gtest.h>
+
+#include <sstream>
 #include <omp.h>
 
 #include <cstring>
@@ -146,6 +148,26 @@ TEST(Checkpoint, ResumeAcrossTheOutflowIsBitIdentical) {
   for (const std::size_t k : {first_removal - 1, first_removal, first_removal + 7}) {
     EXPECT_EQ(resumed("dam_break.json", overrides, ref, k), ref.final_checksum) << "resumed at step " << k;
   }
+}
+
+// Property: the checkpoint a run writes, streamed from the simulation's own
+// state with no copy of it (run_scene.cpp), is byte for byte the one
+// encoded from a copy of the state, with a multigrid hierarchy in it and
+// after the outflow has renumbered the particles.
+TEST(Checkpoint, TheStreamedCheckpointIsTheCopiedStatesBytes) {
+  SceneRun run("gate.json", kCoarseGate);
+  for (int k = 0; k < 3; ++k) (void)run.sim.step();
+  ASSERT_GE(run.sim.state().ppe.amg_age, 0) << "no hierarchy: the test would not cover it";
+  const CheckpointOrigin origin = current_origin(run.prepared.scene);
+  RunProgress progress;
+  progress.next_output = 2;
+  progress.series = {{0.0, "particles_0000.vtp"}};
+  std::ostringstream streamed(std::ios::binary);
+  encode_checkpoint(streamed, origin, progress, run.sim.state_view());
+  const std::string copied = encode_checkpoint(origin, progress, run.sim.state());
+  EXPECT_EQ(streamed.str().size(), copied.size());
+  EXPECT_TRUE(streamed.str() == copied);
+  EXPECT_NO_THROW((void)decode_checkpoint(streamed.str(), "streamed"));
 }
 
 // Property: what is not a checkpoint of ours is refused with a message that

@@ -281,12 +281,19 @@ KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params)
 // book: end amg_reuse
 
 PressurePoissonSolver::CarriedState PressurePoissonSolver::carried_state() const {
-  CarriedState c;
+  const CarriedStateView v = carried_state_view();  // the same fields, the hierarchy copied
+  CarriedState c{v.amg_rows, v.amg_age, v.amg_fresh_iterations, v.amg_last_iterations, {}};
+  if (amg_age_ >= 0) c.hierarchy = amg_.hierarchy();
+  return c;
+}
+
+PressurePoissonSolver::CarriedStateView PressurePoissonSolver::carried_state_view() const {
+  CarriedStateView c;
   c.amg_rows = amg_rows_;
   c.amg_age = amg_age_;
   c.amg_fresh_iterations = amg_fresh_iterations_;
   c.amg_last_iterations = amg_last_iterations_;
-  if (amg_age_ >= 0) c.hierarchy = amg_.hierarchy();
+  if (amg_age_ >= 0) c.hierarchy = amg_.hierarchy_view();
   return c;
 }
 

@@ -172,6 +172,14 @@ class PressurePoissonSolver {
     SmoothedAggregationAmg::Hierarchy hierarchy;  ///< when amg_age >= 0
   };
   [[nodiscard]] CarriedState carried_state() const;
+  /// The same with the hierarchy by reference (valid until the next solve).
+  struct CarriedStateView {
+    Eigen::Index amg_rows = 0;
+    int amg_age = -1;
+    int amg_fresh_iterations = 0, amg_last_iterations = 0;
+    SmoothedAggregationAmg::HierarchyView hierarchy;  ///< when amg_age >= 0
+  };
+  [[nodiscard]] CarriedStateView carried_state_view() const;
   /// Continue from a saved state: the next solve reuses its hierarchy (or
   /// rebuilds) exactly when the solver that saved it would have.
   void restore(CarriedState state);

@@ -338,11 +338,20 @@ void SmoothedAggregationAmg::refresh_finest(const Matrix& K) {
 }
 
 SmoothedAggregationAmg::Hierarchy SmoothedAggregationAmg::hierarchy() const {
+  const HierarchyView v = hierarchy_view();  // the same levels, copied
   Hierarchy h;
+  h.fine_rows = v.fine_rows;
+  h.prolongations.assign(v.prolongations.begin(), v.prolongations.end());
+  h.coarse_operators.assign(v.coarse_operators.begin(), v.coarse_operators.end());
+  return h;
+}
+
+SmoothedAggregationAmg::HierarchyView SmoothedAggregationAmg::hierarchy_view() const {
+  HierarchyView h;
   h.fine_rows = rows();
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
-    h.prolongations.push_back(levels_[l].P);
-    h.coarse_operators.push_back(levels_[l + 1].A);
+    h.prolongations.emplace_back(levels_[l].P);
+    h.coarse_operators.emplace_back(levels_[l + 1].A);
   }
   return h;
 }

@@ -59,6 +59,8 @@ iteration count stays nearly flat in N.
 */
 #pragma once
 
+#include <functional>
+
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <vector>
@@ -99,6 +101,13 @@ class SmoothedAggregationAmg {
     std::vector<Matrix> coarse_operators;  ///< K of level l + 1 = P_l^T K_l P_l
   };
   [[nodiscard]] Hierarchy hierarchy() const;
+  /// The same levels by reference, for a checkpoint written without copying
+  /// them (at 1e6 rows the copy is about 150 MB); valid until the next setup().
+  struct HierarchyView {
+    Eigen::Index fine_rows = 0;
+    std::vector<std::reference_wrapper<const Matrix>> prolongations, coarse_operators;
+  };
+  [[nodiscard]] HierarchyView hierarchy_view() const;
   /// Take a saved hierarchy: R, the inverse diagonals and the coarsest LU are
   /// recomputed from it as setup() computes them. Call refresh_finest(K)
   /// before the next apply(). Throws std::invalid_argument if the levels do

@@ -80,6 +80,10 @@ SimulationState Simulation::state() const {
   return {s_, map_, t_, steps_, removed_total_, mass_out_, ws_.ppe().carried_state()};
 }
 
+SimulationStateView Simulation::state_view() const {
+  return {s_, map_, t_, steps_, removed_total_, mass_out_, ws_.ppe().carried_state_view()};
+}
+
 void Simulation::restore(SimulationState state) {
   if (state.map.mirror.size() != state.particles.size()) {
     throw std::invalid_argument("Simulation::restore: the boundary map does not match the particles");

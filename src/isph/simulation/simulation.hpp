@@ -60,6 +60,17 @@ struct SimulationState {
   PressurePoissonSolver::CarriedState ppe;
 };
 
+/// The same state by reference, for a checkpoint written without a copy
+/// (valid until the next step).
+struct SimulationStateView {
+  const ParticleSet& particles;
+  const BoundaryMap& map;
+  Real time = 0;
+  std::size_t steps = 0, removed_total = 0;
+  Real mass_out = 0;
+  PressurePoissonSolver::CarriedStateView ppe;
+};
+
 class Simulation {
  public:
   /// `flow_box` is the flow domain in metres (x0, y0, x1, y1).
@@ -71,6 +82,7 @@ class Simulation {
 
   /// A copy of the state between two steps.
   [[nodiscard]] SimulationState state() const;
+  [[nodiscard]] SimulationStateView state_view() const;
   /// Continue from a saved state (of a Simulation with these parameters).
   /// Throws std::invalid_argument if its densities or free-surface flags are
   /// not those of its positions (a state from another build or scene).
