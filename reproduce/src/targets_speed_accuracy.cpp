@@ -94,6 +94,56 @@ constexpr double kPaperCourant = 0.41;  // dt = 1 ms at dx = 3.5 mm (accuracy_ga
 // 3.5 mm, C = 0.408 (accuracy_gate_dt_*.json: its steps divide the outputs).
 bool at_paper_courant(double c) { return std::abs(c / kPaperCourant - 1) < 0.01; }
 
+// The discharge under the gate, its mean over the last `window` of the run
+// (t1 - window < t <= t1): the window of the tolerance study (0.04 s,
+// targets_performance.cpp; 0.02 s in the quick run, which ends at 0.04 s,
+// when the flow under the lip has only just formed). The run's from its
+// steps (discharge_gate through the plate's middle, each step weighted by
+// its dt); the VOF's from its discharge.csv (through the physical plate's
+// middle), the trapezoid of its samples in the window.
+double run_discharge(const fs::path& run_dir, double t1, double window) {
+  // Read by hand: the weakly compressible scheme's steps.csv ends in a
+  // column of names (dt_limit), which read_csv does not take.
+  std::ifstream in(run_dir / "steps.csv");
+  if (!in) return NAN;
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(line);
+    for (std::string f; std::getline(h, f, ',');) names.push_back(f);
+  }
+  const auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const std::size_t it = column("t"), idt = column("dt"), iq = column("discharge_gate");
+  if (it == names.size() || idt == names.size() || iq == names.size()) return NAN;
+  double sum = 0, span = 0;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::vector<std::string> f;
+    for (std::string v; std::getline(row, v, ',');) f.push_back(v);
+    if (f.size() <= std::max({it, idt, iq})) continue;
+    const double t = std::stod(f[it]), dt = std::stod(f[idt]), q = std::stod(f[iq]);
+    if (t <= t1 - window + 1e-9 || t > t1 + 1e-6) continue;
+    sum += dt * q;
+    span += dt;
+  }
+  return span > 0 ? sum / span : NAN;
+}
+double vof_discharge(const fs::path& discharge_csv, double t1, double window) {
+  if (!fs::exists(discharge_csv)) return NAN;
+  const Table v = read_csv(discharge_csv);
+  double sum = 0, span = 0;
+  for (std::size_t i = 0; i + 1 < v.rows(); ++i) {
+    const double a = v["t"][i], b = v["t"][i + 1];
+    if (a < t1 - window - 1e-9 || b > t1 + 1e-9) continue;
+    sum += 0.5 * (v["q"][i] + v["q"][i + 1]) * (b - a);
+    span += b - a;
+  }
+  return span > 0 ? sum / span : NAN;
+}
+
 // One line of the step sweep (a method at one dx), C ascending: its best
 // point, the largest acceptable C (from the best point upward, the last
 // acceptable one before the first that is not) and the largest C below
@@ -447,15 +497,24 @@ void speed_accuracy(Context& ctx) {
   }
   const nlohmann::json sweep = run_alone(spec, ctx.out);
 
+  // The discharge under the gate against the VOF's, over the run's last
+  // 0.04 s (run_discharge): (Q - Q_VOF) / Q_VOF, signed.
+  const double q_window = ctx.quick ? 0.02 : 0.04;
+  const double q_vof = vof_discharge(refs / ref_name / "discharge.csv", end, q_window);
   std::vector<Point> points;
+  std::vector<double> discharge_error;  // per point, a fraction
   std::vector<std::vector<double>> rows;
   for (std::size_t k = 0; k < spec.points.size(); ++k) {
     Point p = measure(sweep["points"][k], ctx.out / "sweeps" / spec.name, times,
                       [&](double t) { return ref_file(ref_name, t); });
+    const double q = p.completed ? run_discharge(p.dir, end, q_window) : NAN;
+    discharge_error.push_back(q / q_vof - 1);
     std::vector<double> row = {static_cast<double>(spec.points[k].position[0]), p.dx, p.particles, p.steps, p.wall,
                                p.us};
     for (const double r : p.rms) row.push_back(r);
     row.push_back(p.mean_rms);
+    row.push_back(q);
+    row.push_back(discharge_error.back());
     rows.push_back(row);
     points.push_back(std::move(p));
   }
@@ -463,8 +522,10 @@ void speed_accuracy(Context& ctx) {
   setting << alone_setting(ctx, sweep);
   std::vector<std::string> names = {"method", "dx", "particles", "steps", "wall_s", "us_per_particle_step"};
   for (const double t : times) names.push_back("rms_" + fixed(t, 2));
-  names.push_back("rms_mean");
-  write_csv(dir / "points.csv", setting.str(), names, rows);
+  names.insert(names.end(), {"rms_mean", "discharge", "discharge_error"});
+  write_csv(dir / "points.csv", setting.str() + "; discharge [m^2/s] over the run's last " + fixed(q_window, 2) +
+                                    " s, and its error against the VOF's " + fixed(q_vof, 6) + " m^2/s",
+            names, rows);
 
   // The order of convergence of each configuration, and the Pareto front.
   const std::vector<std::string> methods = sweep["axes"][0]["labels"];
@@ -511,6 +572,45 @@ void speed_accuracy(Context& ctx) {
   }
   write_csv(dir / "orders.csv", "fitted order of the mean surface RMS against dx, per configuration",
             {"method", "order"}, order_rows);
+  {
+    // The discharge: each configuration's error at each dx, the order of
+    // |error| for the paper's configuration.
+    std::ostringstream q;
+    q << "Discharge under the gate, mean over the last " << fixed(q_window, 2) << " s of the run, against "
+      << ref_name << "'s " << fixed(1000 * q_vof, 3) << " l/s per metre (the trapezoid of its discharge.csv), "
+      << "(Q - Q_VOF) / Q_VOF:";
+    std::map<std::string, std::map<std::string, double>> err;
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      std::vector<std::pair<double, double>> fit;
+      q << ' ' << methods[m] << ':';
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        if (points[k].method != methods[m]) continue;
+        err[methods[m]][points[k].dx_label] = discharge_error[k];
+        fit.emplace_back(points[k].dx, std::abs(discharge_error[k]));
+        q << ' ' << points[k].dx_label << ' '
+          << (std::isfinite(discharge_error[k]) ? fixed(100 * discharge_error[k], 2) + " %" : outcome(points[k]));
+      }
+      if (m == 0) {
+        const double order = fitted_order(fit);
+        ctx.book->record("speed_accuracy", "p1_paper_discharge_order", order);
+        q << " (order of |error| " << fixed(order, 2) << ")";
+      }
+      q << ';';
+    }
+    auto error_at = [&](const std::string& method, const std::string& dx) -> double {
+      const auto m = err.find(method);
+      if (m == err.end()) return NAN;
+      const auto d = m->second.find(dx);
+      return d == m->second.end() ? NAN : 100 * d->second;
+    };
+    ctx.book->record("speed_accuracy", "p1_paper_discharge_3.5mm_pct", error_at(methods[0], "3.5 mm"));
+    ctx.book->record("speed_accuracy", "p1_paper_discharge_2.5mm_pct", error_at(methods[0], "2.5 mm"));
+    if (methods.size() >= 2) {
+      ctx.book->record("speed_accuracy", "p2_paper_discharge_3.5mm_pct", error_at(methods[1], "3.5 mm"));
+    }
+    ctx.book->record("speed_accuracy", "p1_faces_discharge_2.5mm_pct", error_at(kFacesLabel, "2.5 mm"));
+    ctx.book->remark("speed_accuracy", q.str());
+  }
   // The cost of a step as the gate is scaled up (the paper's configuration,
   // its completed points): the least-squares exponent q of t_step ~ N^q,
   // with t_step the wall time over the steps (the steps grow as 1/dx at a
@@ -565,14 +665,15 @@ void speed_accuracy(Context& ctx) {
   nlohmann::json chart;
   chart["schema"] = kChartSchema;
   chart["about"] = "speed-accuracy chart of the gate (reproduce target speed_accuracy): mean surface RMS against the "
-                   "physical VOF (" + ref_name + ") at the times listed, wall time on one thread";
+                   "physical VOF (" + ref_name + ") at the times listed, the discharge under the gate against the "
+                   "VOF's over the run's last " + fixed(q_window, 2) + " s ((Q - Q_VOF) / Q_VOF), wall time on one thread";
   chart["scene"] = spec.scene.filename().string();
   chart["scene_values"] = load_scene(spec.scene.string(), {}).values;
   chart["times"] = times;
   chart["machine"] = setting.str();
   chart["quick"] = ctx.quick;
   nlohmann::json list = nlohmann::json::array();
-  const auto add = [&](const SweepPoint& sp, const Point& p, const std::string& method) {
+  const auto add = [&](const SweepPoint& sp, const Point& p, const std::string& method, double q_error) {
     std::vector<std::string> sets;
     for (const std::string& o : sp.overrides) {
       if (o.rfind("numerics.end_time=", 0) == 0 || o.rfind("numerics.output_times=", 0) == 0) continue;
@@ -580,11 +681,15 @@ void speed_accuracy(Context& ctx) {
     }
     list.push_back({{"method", method}, {"dx", p.dx}, {"overrides", sets}, {"status", p.status}, {"wall_s", p.wall},
                     {"us_per_particle_step", p.us}, {"rms", p.rms},
-                    {"rms_mean", std::isfinite(p.mean_rms) ? nlohmann::json(p.mean_rms) : nlohmann::json()}});
+                    {"rms_mean", std::isfinite(p.mean_rms) ? nlohmann::json(p.mean_rms) : nlohmann::json()},
+                    {"discharge_error", std::isfinite(q_error) ? nlohmann::json(q_error) : nlohmann::json()}});
   };
-  for (std::size_t k = 0; k < spec.points.size(); ++k) add(spec.points[k], points[k], points[k].method);
+  for (std::size_t k = 0; k < spec.points.size(); ++k) {
+    add(spec.points[k], points[k], points[k].method, discharge_error[k]);
+  }
   for (std::size_t k = 0; k < step_points.size(); ++k) {
-    add(step_points[k], steps[k], steps[k].method + ", C = " + fixed(steps[k].courant, 3));
+    const double q = steps[k].completed ? run_discharge(steps[k].dir, end, q_window) : NAN;
+    add(step_points[k], steps[k], steps[k].method + ", C = " + fixed(steps[k].courant, 3), q / q_vof - 1);
   }
   chart["points"] = list;
   write_atomically(dir / "chart.json", chart.dump(1) + "\n");

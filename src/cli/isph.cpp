@@ -262,11 +262,19 @@ int plan(const Args& a) {
     throw PlanError(chart_file + ": not valid JSON: " + e.what());
   }
   const Plan p = plan_from_chart(scene, chart, chart_file);
-  std::printf("plan for %s: accuracy.surface_rms = %.3g mm (mean surface RMS from the physical flow at t =", a.scene.c_str(),
-              1000 * p.target);
-  for (const auto& t : chart["times"]) std::printf(" %g", t.get<double>());
-  std::printf(" s)\nplanned: %s at dx = %.3g mm: %.3g mm in %.3g s, %.3g us per particle-step\n",
-              p.method.c_str(), 1000 * p.dx, 1000 * p.rms, p.wall_s, p.us_per_particle_step);
+  std::printf("plan for %s:", a.scene.c_str());
+  if (p.target > 0) {
+    std::printf(" accuracy.surface_rms = %.3g mm (mean surface RMS from the physical flow at t =", 1000 * p.target);
+    for (const auto& t : chart["times"]) std::printf(" %g", t.get<double>());
+    std::printf(" s)%s", p.discharge_target > 0 ? ";" : "");
+  }
+  if (p.discharge_target > 0) {
+    std::printf(" accuracy.discharge = %.3g %% (discharge under the gate against the physical flow's, last 0.04 s)",
+                100 * p.discharge_target);
+  }
+  std::printf("\nplanned: %s at dx = %.3g mm: %.3g mm", p.method.c_str(), 1000 * p.dx, 1000 * p.rms);
+  if (std::isfinite(p.discharge_error)) std::printf(", discharge %+.2g %%", 100 * p.discharge_error);
+  std::printf(" in %.3g s, %.3g us per particle-step\n", p.wall_s, p.us_per_particle_step);
   if (!p.cheapest_method.empty()) {
     std::printf("  (the cheapest, %s, %.3g mm in %.3g s, is within %.0f %% of its cost, the noise of one run: the more "
                 "exact is taken)\n",

@@ -23,9 +23,16 @@ double number_or_nan(const nlohmann::json& p, const char* key) {
 
 Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std::string& chart_name) {
   const double target = scene.number("accuracy.surface_rms");
-  if (!(target > 0)) {
+  const double q_target = scene.number("accuracy.discharge");
+  if (!(target > 0) && !(q_target > 0)) {
     throw PlanError(scene.source + ": accuracy.surface_rms: the scene states no accuracy target (0); give the "
-                    "mean surface RMS it may differ from the physical flow, in metres");
+                    "mean surface RMS it may differ from the physical flow, in metres (or accuracy.discharge, the "
+                    "relative error of its discharge under the gate)");
+  }
+  if (q_target > 0 && (scene.text("geometry.kind") != "gate" || !scene.flag("gate.present") ||
+                       scene.flag("gate.orifice"))) {
+    throw PlanError(scene.source + ": accuracy.discharge: the scene has no flow under a gate to measure it by "
+                    "(the chart's discharge is that under the lip of the gate of §6.1)");
   }
   if (!chart.is_object() || chart.value("schema", 0) != kChartSchema || !chart.contains("points") ||
       !chart["points"].is_array() || !chart.contains("scene_values") || !chart["scene_values"].is_object()) {
@@ -34,6 +41,7 @@ Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std:
   }
   Plan plan;
   plan.target = target;
+  plan.discharge_target = q_target;
   plan.machine = chart.value("machine", "");
   // Where the asked scene differs from the measured one, in the keys that
   // shape the flow (the method, numerics and output keys are what a plan sets).
@@ -45,40 +53,59 @@ Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std:
       plan.differences.push_back(key + " = " + scene.values.at(key).dump() + " (measured: " + value.dump() + ")");
     }
   }
+  // A point is measured for the targets given when it has each of their
+  // numbers; it meets them when each is within its target. "Exact" is the
+  // surface RMS, or the discharge error when that is the only target.
+  const bool by_rms = target > 0, by_q = q_target > 0;
+  auto measured = [&](const nlohmann::json& p) {
+    return std::isfinite(number_or_nan(p, "wall_s")) && (!by_rms || std::isfinite(number_or_nan(p, "rms_mean"))) &&
+           (!by_q || std::isfinite(number_or_nan(p, "discharge_error")));
+  };
+  auto meets = [&](const nlohmann::json& p) {
+    return (!by_rms || number_or_nan(p, "rms_mean") <= target) &&
+           (!by_q || std::abs(number_or_nan(p, "discharge_error")) <= q_target);
+  };
+  auto error_of = [&](const nlohmann::json& p) {
+    return by_rms ? number_or_nan(p, "rms_mean") : std::abs(number_or_nan(p, "discharge_error"));
+  };
   const nlohmann::json* best = nullptr;
   const nlohmann::json* closest = nullptr;
   for (const auto& p : chart["points"]) {
-    const double rms = number_or_nan(p, "rms_mean"), wall = number_or_nan(p, "wall_s");
-    if (!std::isfinite(rms) || !std::isfinite(wall)) continue;
+    if (!measured(p)) continue;
     ++plan.measured;
-    if (closest == nullptr || rms < (*closest)["rms_mean"].get<double>()) closest = &p;
-    if (rms > target) continue;
+    if (closest == nullptr || error_of(p) < error_of(*closest)) closest = &p;
+    if (!meets(p)) continue;
     ++plan.met;
-    if (best == nullptr || wall < (*best)["wall_s"].get<double>()) best = &p;
+    if (best == nullptr || p["wall_s"].get<double>() < (*best)["wall_s"].get<double>()) best = &p;
   }
   // Within the noise of the cheapest one's cost, the most exact (kCostNoise).
   if (best != nullptr) {
     const nlohmann::json* cheapest = best;
     const double ceiling = (1 + kCostNoise) * (*cheapest)["wall_s"].get<double>();
     for (const auto& p : chart["points"]) {
-      const double rms = number_or_nan(p, "rms_mean"), wall = number_or_nan(p, "wall_s");
-      if (!std::isfinite(rms) || !std::isfinite(wall) || rms > target || wall > ceiling) continue;
-      if (rms < (*best)["rms_mean"].get<double>()) best = &p;
+      if (!measured(p) || !meets(p) || p["wall_s"].get<double>() > ceiling) continue;
+      if (error_of(p) < error_of(*best)) best = &p;
     }
     if (best != cheapest) {
       plan.cheapest_method = (*cheapest)["method"];
       plan.cheapest_wall_s = (*cheapest)["wall_s"];
-      plan.cheapest_rms = (*cheapest)["rms_mean"];
+      plan.cheapest_rms = number_or_nan(*cheapest, "rms_mean");
     }
   }
   if (best == nullptr) {
     std::ostringstream o;
-    o << scene.source << ": accuracy.surface_rms = " << mm(target) << ": no measured configuration of " << chart_name
-      << " meets it";
+    o << scene.source << ": ";
+    if (by_rms) o << "accuracy.surface_rms = " << mm(target) << (by_q ? " and " : "");
+    if (by_q) o << "accuracy.discharge = " << 100 * q_target << " %";
+    o << ": no measured configuration of " << chart_name << " meets " << (by_rms && by_q ? "both" : "it");
     if (closest != nullptr) {
       o << "; the most exact is " << (*closest)["method"].get<std::string>() << " at dx = " << mm((*closest)["dx"].get<double>())
-        << " with " << mm((*closest)["rms_mean"].get<double>());
+        << " with ";
+      if (by_rms) o << mm((*closest)["rms_mean"].get<double>());
+      if (by_rms && by_q) o << " and ";
+      if (by_q) o << "a discharge error of " << 100 * number_or_nan(*closest, "discharge_error") << " %";
     }
+    if (by_q && plan.measured == 0) o << " (the chart holds no discharge: regenerate it)";
     throw PlanError(o.str());
   }
   plan.method = (*best)["method"];
@@ -106,7 +133,8 @@ Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std:
   plan.dx = (*best)["dx"];
   plan.wall_s = (*best)["wall_s"];
   plan.us_per_particle_step = number_or_nan(*best, "us_per_particle_step");
-  plan.rms = (*best)["rms_mean"];
+  plan.rms = number_or_nan(*best, "rms_mean");
+  plan.discharge_error = number_or_nan(*best, "discharge_error");
   return plan;
 }
 

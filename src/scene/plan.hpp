@@ -3,7 +3,10 @@
 
 A scene may say how exact it must be: `accuracy.surface_rms` (m), the mean
 RMS difference of its free surface from the physical flow (the VOF of the
-physical geometry) at the chart's output times. `isph plan SCENE` then
+physical geometry) at the chart's output times, and/or `accuracy.discharge`
+(relative), the error of its discharge under the gate against the VOF's,
+both means over the run's last 0.04 s; a point meets the scene when it
+meets every target given. `isph plan SCENE` then
 reads the speed-accuracy chart the reproduction measured and committed
 (`reproduce/output/speed_accuracy/chart.json`, target `speed_accuracy`) and
 names the cheapest measured configuration that met the target on the
@@ -18,6 +21,7 @@ that machine's speed.
 */
 #pragma once
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -47,7 +51,9 @@ struct Plan {
   std::string method;                  ///< the configuration's label in the chart
   std::vector<std::string> overrides;  ///< --set arguments that make it from the chart's scene
   double dx = 0, wall_s = 0, us_per_particle_step = 0, rms = 0;
-  double target = 0;                   ///< accuracy.surface_rms [m]
+  double discharge_error = NAN;        ///< (Q - Q_VOF) / Q_VOF of the point (NaN: not measured)
+  double target = 0;                   ///< accuracy.surface_rms [m] (0: none)
+  double discharge_target = 0;         ///< accuracy.discharge (0: none)
   /// Keys where the asked scene differs from the chart's: those that shape
   /// the flow, and the configuration keys the chosen point does not set.
   std::vector<std::string> differences;
@@ -60,8 +66,10 @@ struct Plan {
 };
 
 /// The cheapest point of `chart` whose mean surface RMS is at most the
-/// scene's accuracy.surface_rms (of the points within kCostNoise of the
-/// cheapest one's wall time, the most exact). Throws PlanError naming the key or the
+/// scene's accuracy.surface_rms and whose |discharge error| is at most its
+/// accuracy.discharge, of the targets given (of the points within
+/// kCostNoise of the cheapest one's wall time, the most exact in the
+/// surface; in the discharge if that is the only target). Throws PlanError naming the key or the
 /// chart (`chart_name`) when there is no target, the chart's schema is not
 /// this binary's, or no point meets it.
 [[nodiscard]] Plan plan_from_chart(const Scene& scene, const nlohmann::json& chart, const std::string& chart_name);

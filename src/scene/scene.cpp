@@ -191,6 +191,10 @@ const std::vector<Key>& keys() {
       // A metre of RMS says nothing about a laboratory flow.
       {"accuracy.surface_rms", 0.0, "m", Kind::Number,
        "what the run is for: the mean surface RMS from the physical flow it may have (isph plan; 0: no target)", {0, 1}},
+      // A relative error of 1 is no discharge at all, or twice it.
+      {"accuracy.discharge", 0.0, "-", Kind::Number,
+       "what the run is for: the relative error |Q - Q_VOF| / Q_VOF its discharge under the gate may have against the "
+       "physical flow, Q the mean over the last 0.04 s (isph plan; 0: no target)", {0, 1}},
       {"output.station_spacing", 0.0035, "m", Kind::Positive, "spacing of the free-surface stations (at least dx / 10)", {0, kLongest}},
   };
   return table;

@@ -68,6 +68,35 @@ TEST(Plan, WithinTheNoiseOfTheCheapestCostTheMoreExactPoint) {
   EXPECT_TRUE(plain.cheapest_method.empty()) << "b costs 50 % more than c: not within the noise";
 }
 
+// Property: accuracy.discharge alone or with the surface target: a point
+// meets the scene when its |discharge error| and its surface RMS are each
+// within their targets; a chart without discharges meets no discharge
+// target and says to regenerate it; a scene with no flow under a gate has
+// no discharge to plan for.
+TEST(Plan, TheDischargeTargetAloneOrWithTheSurfaces) {
+  nlohmann::json c = chart();
+  // a: 1 s, 4 mm, -3 %; b: 3 s, 2 mm, +0.5 %; c: 2 s, 2.1 mm, +4 %.
+  c["points"][0]["discharge_error"] = -0.03;
+  c["points"][1]["discharge_error"] = 0.005;
+  c["points"][2]["discharge_error"] = 0.04;
+  const Plan q = plan_from_chart(load_scene(kGate, {"accuracy.discharge=0.035"}), c, "chart.json");
+  EXPECT_EQ(q.method, "a");  // a and b meet 3.5 %; a is cheaper
+  EXPECT_DOUBLE_EQ(q.discharge_error, -0.03);
+  EXPECT_EQ(q.met, 2U);
+  const Plan both =
+      plan_from_chart(load_scene(kGate, {"accuracy.discharge=0.035", "accuracy.surface_rms=0.0025"}), c, "chart.json");
+  EXPECT_EQ(both.method, "b");  // c meets the surface target but not the discharge's, a the other way round
+  EXPECT_EQ(both.met, 1U);
+  const std::string none = refusal(load_scene(kGate, {"accuracy.discharge=0.001"}), c);
+  EXPECT_NE(none.find("accuracy.discharge = 0.1 %: no measured configuration of chart.json meets it"),
+            std::string::npos) << none;
+  EXPECT_NE(none.find("the most exact is b"), std::string::npos) << none;
+  const std::string old = refusal(load_scene(kGate, {"accuracy.discharge=0.5"}), chart());
+  EXPECT_NE(old.find("the chart holds no discharge: regenerate it"), std::string::npos) << old;
+  const std::string orifice = refusal(load_scene(kGate, {"accuracy.discharge=0.05", "gate.orifice=true"}), c);
+  EXPECT_NE(orifice.find("accuracy.discharge: the scene has no flow under a gate"), std::string::npos) << orifice;
+}
+
 TEST(Plan, AnotherGeometryIsNamedAsAnExtrapolation) {
   const Plan p = plan_from_chart(load_scene(kGate, {"accuracy.surface_rms=0.005", "gate.opening=0.03"}), chart(),
                                  "chart.json");
