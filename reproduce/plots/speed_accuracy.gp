@@ -5,8 +5,10 @@
 # 2 projection 1 Eq. 28, 3 projection 1 PPE 1e-3, 4 E-13, 5 WCSPH,
 # 6 position divergence, 7 air ghosts, 8 extrapolated ghosts, 9 half-spacing
 # faces, from 2.5 mm), log-log;
-# (right) the RMS against dx, with the VOF's own meshes against the finest
-# (vof_mesh.csv). The machine, threads and load: the comment line of points.csv.
+# (middle) the RMS against dx, with the VOF's own meshes against the finest
+# (vof_mesh.csv); (right) the discharge under the gate's error against the
+# VOF's (points.csv, discharge_error, its magnitude) against the wall time.
+# The machine, threads and load: the comment line of points.csv.
 # Second figure, speed_accuracy_steps: the RMS and the wall time against the
 # Courant number (courant.csv, a line per projection and dx as
 # courant_lines.gp names them; failed runs as crosses at plot_y, above the
@@ -29,7 +31,9 @@ set style line 10 lc rgb '#17becf' lw 2 dt 4
 set style line 11 lc rgb '#000000' lw 2 dt 1
 do for [fmt in "png svg"] {
   eval(fmt eq "png" ? png("speed_accuracy") : svg("speed_accuracy"))
-  set multiplot layout 1,2 title "The gate against the physical flow (VOF, physical geometry)\n".setting noenhanced
+  # Three panels: wider than common.gp's default.
+  if (fmt eq "png") { set terminal pngcairo size 1650,800 font 'Helvetica,11' } else { set terminal svg size 1650,800 font 'Helvetica,11' }
+  set multiplot layout 1,3 title "The gate against the physical flow (VOF, physical geometry)\n".setting noenhanced
   set logscale xy
   set key bottom left
   set xlabel 'wall time of the run to 0.14 s [s]'
@@ -41,6 +45,10 @@ do for [fmt in "png svg"] {
   plot for [m = 0:9] dir.'/points.csv' using (column('method') == m ? 1000 * column('dx') : NaN):(1000 * column('rms_mean')) \
        with linespoints ls (m == 9 ? 11 : m == 8 ? 10 : m + 1) pt (m + 4) title names[m + 1], \
        dir.'/vof_mesh.csv' using (1000 * column('cell')):(1000 * column('rms')) with points pt 6 ps 2 lc rgb 'black' title 'VOF mesh vs finest'
+  set xlabel 'wall time of the run to 0.14 s [s]'
+  set ylabel 'discharge error |Q - Q_{VOF}| / Q_{VOF} over 0.10-0.14 s [%]'
+  plot for [m = 0:9] dir.'/points.csv' using (column('method') == m ? column('wall_s') : NaN):(100 * abs(column('discharge_error'))) \
+       with linespoints ls (m == 9 ? 11 : m == 8 ? 10 : m + 1) pt (m + 4) notitle
   unset multiplot
 }
 

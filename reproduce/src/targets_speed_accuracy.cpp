@@ -523,9 +523,8 @@ void speed_accuracy(Context& ctx) {
   std::vector<std::string> names = {"method", "dx", "particles", "steps", "wall_s", "us_per_particle_step"};
   for (const double t : times) names.push_back("rms_" + fixed(t, 2));
   names.insert(names.end(), {"rms_mean", "discharge", "discharge_error"});
-  write_csv(dir / "points.csv", setting.str() + "; discharge [m^2/s] over the run's last " + fixed(q_window, 2) +
-                                    " s, and its error against the VOF's " + fixed(q_vof, 6) + " m^2/s",
-            names, rows);
+  // (The comment line is the figure's title: the discharge's measure is in the remark and the caption.)
+  write_csv(dir / "points.csv", setting.str(), names, rows);
 
   // The order of convergence of each configuration, and the Pareto front.
   const std::vector<std::string> methods = sweep["axes"][0]["labels"];
