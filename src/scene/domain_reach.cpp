@@ -42,6 +42,8 @@ DomainReach lay_gate_by_reach(GateDimensions& d, Real dx, Real support, Real gra
   DomainReach r = reach_of(d.depth, dx, y0, gravity, end_time);
   r.water_edge = st.gate_upstream - 0.5 * dx;
   r.scene_bed_end = r.laid_bed_end = st.bed_end;
+  auto top_of = [&] { return std::max({d.wall_height, d.gate ? d.gate_top : 0.0, d.end_wall ? d.end_wall_height : 0.0}); };
+  r.scene_top = top_of();  // before the end wall may go with the bed
   // The bed: its last node at the reach plus the support.
   const Real bed_start = st.bed_end - nodes(d.downstream_length, dx) * dx;
   const int needed = spacings_to_cover(bed_start, r.water_edge + r.distance + support, dx);
@@ -53,8 +55,6 @@ DomainReach lay_gate_by_reach(GateDimensions& d, Real dx, Real support, Real gra
     r.laid_bed_end = gate_stations(d, dx).bed_end;
   }
   // The walls: every top the scene states, lowered to the same reach.
-  auto top_of = [&] { return std::max({d.wall_height, d.gate ? d.gate_top : 0.0, d.end_wall ? d.end_wall_height : 0.0}); };
-  r.scene_top = top_of();
   bool lowered = lower_to_reach(d.wall_height, r, y0, dx, support);
   if (d.gate) lowered = lower_to_reach(d.gate_top, r, y0, dx, support) || lowered;
   if (d.end_wall) lowered = lower_to_reach(d.end_wall_height, r, y0, dx, support) || lowered;

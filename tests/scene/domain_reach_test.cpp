@@ -102,6 +102,12 @@ TEST(DomainReach, AShortRunLowersTheWallsAndTheGate) {
     for (const NodeBox& b : s.geometry.solids) EXPECT_LE(b.b1, s.geometry.flow.b1) << face;
     EXPECT_LT(r.laid_bed_end, r.scene_bed_end) << face;
   }
+  // An end wall beyond the reach goes with the bed; the scene's top is still its own.
+  const SceneSetup walled = setup_of("gate_wall.json", {"numerics.end_time=0.04", "numerics.output_times=[0]",
+                                                        "channel.end_wall_height=0.5"});
+  EXPECT_TRUE(walled.reach.end_wall_left_out);
+  EXPECT_FALSE(walled.gate.end_wall);
+  EXPECT_NEAR(walled.reach.scene_top, 0.5, 1e-12);
   const SceneSetup tank =
       setup_of("hydrostatic_tank.json", {"numerics.end_time=0.02", "numerics.output_times=[0]", "geometry.wall_height=0.5"});
   EXPECT_TRUE(tank.reach.cut());
