@@ -41,11 +41,13 @@ inline constexpr int kChartSchema = 1;
 
 /// Two measured points whose wall times differ by less than this fraction
 /// cost the same as far as the chart knows: a single run's wall time moves
-/// by about that much from run to run on one idle core (the dam break of
-/// the performance target, the same binary three times in one script:
-/// 3.44-4.31 s). Between such points the plan takes the more exact, so that
-/// the noise of one reproduction does not pick the configuration.
-inline constexpr double kCostNoise = 0.10;
+/// by up to that much on this shared machine (the dam break of the
+/// performance target, the same binary three times in one script:
+/// 3.44-4.31 s; the gate at 3.5 mm and C = 0.817 in four reproductions:
+/// 0.39-0.48 s, and in one of them projections 1 and 2 of it 23 % apart,
+/// in the others 1-2 %). Between such points the plan takes the more exact,
+/// so that the noise of one reproduction does not pick the configuration.
+inline constexpr double kCostNoise = 0.25;
 
 struct Plan {
   std::string method;                  ///< the configuration's label in the chart

@@ -54,11 +54,11 @@ TEST(Plan, TheCheapestPointThatMeetsTheTarget) {
 // cheapest; a point just beyond the margin is not taken.
 TEST(Plan, WithinTheNoiseOfTheCheapestCostTheMoreExactPoint) {
   nlohmann::json c = chart();
-  // c (2.0 s, 2.1 mm) is the cheapest that meets 2.5 mm; e costs 8 % more
-  // and is more exact; f is more exact still and costs 12 % more.
-  c["points"].push_back({{"method", "e"}, {"dx", 0.0025}, {"overrides", {"numerics.dx=0.0025"}}, {"wall_s", 2.16},
+  // c (2.0 s, 2.1 mm) is the cheapest that meets 2.5 mm; e costs 20 % more
+  // and is more exact; f is more exact still and costs 30 % more.
+  c["points"].push_back({{"method", "e"}, {"dx", 0.0025}, {"overrides", {"numerics.dx=0.0025"}}, {"wall_s", 2.4},
                          {"rms_mean", 0.0018}});
-  c["points"].push_back({{"method", "f"}, {"dx", 0.0025}, {"overrides", {"numerics.dx=0.0025"}}, {"wall_s", 2.24},
+  c["points"].push_back({{"method", "f"}, {"dx", 0.0025}, {"overrides", {"numerics.dx=0.0025"}}, {"wall_s", 2.6},
                          {"rms_mean", 0.0012}});
   const Plan p = plan_from_chart(load_scene(kGate, {"accuracy.surface_rms=0.0025"}), c, "chart.json");
   EXPECT_EQ(p.method, "e");
