@@ -14,6 +14,9 @@
 // when every point ran (a point's failed run is a result, in sweep.json),
 // 2 for a bad sweep file or point, 130 interrupted.
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cmath>
 #include <csignal>
@@ -328,6 +331,16 @@ int sweep(const Args& a, const char* argv0) {
 
 int main(int argc, char** argv) {
   isph::cli::use_short_openmp_spin(argv);  // threads that do not wait on a busy core
+#if defined(__GLIBC__)
+  // One malloc arena for every thread. By default glibc gives each thread
+  // that allocates an arena of its own, and what a worker thread frees there
+  // (its rows of a multigrid set-up, its share of the neighbour list) stays
+  // resident: at two threads the tank of 1.15e5 particles peaked at
+  // 120.5 MB against 110.7 MB at one, and at 111.5 MB with one arena
+  // (/usr/bin/time -v, README "Speed"). The step allocates only between its
+  // loops, so the arenas' lock costs nothing measurable.
+  mallopt(M_ARENA_MAX, 1);
+#endif
   Args a;
   std::string error;
   if (!parse_args(argc, argv, a, error)) {

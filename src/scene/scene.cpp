@@ -552,15 +552,16 @@ std::string scene_key_table() {
 }
 
 double run_memory_mib(double particles) {
-  // Peak resident memory measured with /usr/bin/time -v at one thread, the
-  // tank at rest to four steps with outputs at the first and the last (the
-  // defaults: GMRES + multigrid; particles, neighbour list, PPE matrix and
-  // hierarchy, Krylov basis, the checkpoint and outputs streamed to disk):
-  // 1264, 1233 and 1225 bytes a particle at 1.05e5, 3.14e5 and 1.01e6
-  // particles, a slope of 1221 bytes and 4 MiB for the program. (Before the
-  // checkpoint and the particle files were streamed, each output held a
-  // copy of the state and of its text: 2180 bytes a particle at 1e5.)
-  return (1225.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
+  // Peak resident memory measured with /usr/bin/time -v, the tank at rest to
+  // four steps with outputs at the first and the last (the defaults: GMRES +
+  // multigrid; particles, neighbour list, PPE matrix and hierarchy, Krylov
+  // basis, the checkpoint and outputs streamed to disk): 989 and 981 bytes
+  // a particle at 1.15e5 and 1.01e6 particles on one thread, 996 and 1005 on
+  // two. (Before, 1264 and 1225 at one thread: the GMRES kept its
+  // preconditioned directions, the multigrid R = P^T and R K, the
+  // neighbour list twice its pairs' room and, at two threads, a malloc arena
+  // a thread. Before the outputs were streamed, 2180 at 1e5.)
+  return (1005.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
 }
 
 double memory_limit_mib(const Scene& scene) {

@@ -4,6 +4,9 @@
 #include "isph/pressure/ppe_multigrid.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 #include <omp.h>
 
 #include "isph/boundaries/geometry.hpp"
@@ -201,6 +204,65 @@ TEST(Gmres, RestartsConvergeAndCountAcrossRestartsSec4) {
 TEST(Gmres, SameBitsAtOneAndTwoThreads) {
   expect_same_bits_at_one_and_two_threads(
       [](const TankPpe& t, team::Vector& x, Real tol) { return solve_amg_gmres(t, x, tol); });
+}
+
+// Property: the coarse operator of a set-up is the Galerkin product P^T K P
+// of step 4, formed here by Eigen's own sparse products: the same pattern
+// and the same values but for round-off. The fused product sums each entry
+// in its own order (R's row, then K's, then P's), Eigen in another, so the
+// entries agree to a few ulps of the largest |k_ij| times the ~100 terms
+// of an entry: 1e-12 of max |K_c| holds that with a margin of some 50.
+TEST(Multigrid, CoarseOperatorIsTheGalerkinProductSec4) {
+  const TankPpe t(0.0035);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  const SmoothedAggregationAmg::Hierarchy h = amg.hierarchy();
+  ASSERT_GE(h.coarse_operators.size(), 2u);
+  const team::Matrix* fine = &t.K;
+  for (std::size_t l = 0; l < h.coarse_operators.size(); ++l) {
+    const team::Matrix& P = h.prolongations[l];
+    const team::Matrix R = P.transpose();
+    const team::Matrix expected = team::Matrix(R * (*fine)) * P;
+    const team::Matrix& got = h.coarse_operators[l];
+    ASSERT_EQ(got.rows(), expected.rows());
+    const Real scale = expected.coeffs().cwiseAbs().maxCoeff();
+    EXPECT_LE((team::Matrix(got - expected)).coeffs().cwiseAbs().maxCoeff(), 1e-12 * scale) << "level " << l;
+    fine = &got;
+  }
+}
+
+// Property: the restriction P^T r computed from P's rows (no R stored) is
+// the product with R = P^T stored, bit for bit: on one thread, on a team of
+// two with its plan (the columns two threads' rows share summed after, in
+// row order), and on a team whose plan was made for another size (then one
+// thread of the team computes it all). The tank is fine enough for the
+// plan to have shared columns and owned ones.
+TEST(Multigrid, RestrictionFromTheProlongationsRowsIsTheTransposesBits) {
+  const TankPpe t(0.001);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  const team::Matrix P = amg.hierarchy().prolongations.front();
+  const team::Matrix R = P.transpose();
+  team::Vector r(P.rows());
+  for (Eigen::Index i = 0; i < r.size(); ++i) r[i] = std::sin(0.37 * static_cast<Real>(i)) + 1e-3 * t.b[i];
+  team::Vector expected(P.cols());
+  team::multiply(R, r, expected);  // outside a parallel region: one thread
+  const team::TransposePlan two = team::transpose_plan(P, 2), three = team::transpose_plan(P, 3);
+  const auto shared = static_cast<long>(std::count(two.shared.begin(), two.shared.end(), 1));
+  EXPECT_GT(shared, 0);
+  EXPECT_LT(shared, P.cols() / 10);
+  team::Vector serial(P.cols()), team_of_two(P.cols()), wrong_plan(P.cols());
+  team::multiply_transpose(P, two, r, serial);
+#pragma omp parallel num_threads(2)
+  {
+    team::multiply_transpose(P, two, r, team_of_two);
+    team::multiply_transpose(P, three, r, wrong_plan);
+  }
+  for (Eigen::Index c = 0; c < P.cols(); ++c) {
+    ASSERT_EQ(serial[c], expected[c]) << "coarse row " << c;
+    ASSERT_EQ(team_of_two[c], expected[c]) << "coarse row " << c;
+    ASSERT_EQ(wrong_plan[c], expected[c]) << "coarse row " << c;
+  }
 }
 
 // Property: a hierarchy saved and restored into another object (as a

@@ -31,9 +31,14 @@ M^{-1} V y whose residual is least; a Givens rotation an iteration keeps that
 least residual known without forming x. One product with K and one
 application of M an iteration, where BiCGSTAB takes two of each, at the
 price of a Gram-Schmidt sweep against the basis (cheap at the 5-15
-iterations the multigrid leaves) and of the basis itself, 2 x
-`solver.gmres_restart` vectors (20 by default; after that many iterations
-it restarts from the true residual). Measured on the gate of Table 2 at
+iterations the multigrid leaves) and of the basis itself,
+`solver.gmres_restart` + 1 vectors (20 by default; after that many
+iterations it restarts from the true residual). The preconditioned
+directions M^{-1} v_j are not kept (the flexible variant [Saad2003,
+Alg. 9.6] keeps them, for an M that changes between iterations; ours is
+one fixed linear cycle): x is formed as x0 + M^{-1} (V y), one more cycle a
+restart cycle, in place of restart vectors of memory, about 100 bytes a
+particle at 12 iterations (REPORT.md, Performance, the memory at 1e6). Measured on the gate of Table 2 at
 the same tolerance (1e-6, multigrid): 12.6 GMRES iterations a step against
 7.6 BiCGSTAB ones, i.e. 12.6 multigrid cycles against 15.3
 (REPORT.md, Performance).
@@ -184,22 +189,22 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
   return krylov_report(iterations, b_norm2, r_norm2, tol);
 }
 
-/// The work vectors of gmres: the Krylov basis V and the preconditioned
-/// directions Z, restart + 1 and restart vectors, kept between solves.
+/// The work vectors of gmres: the Krylov basis V (restart + 1 vectors), the
+/// Arnoldi vector w and one preconditioned direction z, kept between solves.
 struct GmresWorkspace {
-  std::vector<team::Vector> v, z;
-  team::Vector w;
+  std::vector<team::Vector> v;
+  team::Vector w, z;
   team::DotScratch scratch;
 };
 
 /// Solve K x = b to |b - K x| <= tol |b| from the guess in x by restarted
-/// GMRES with right preconditioning [Saad2003, Alg. 9.5, with Z kept as in
-/// its flexible variant, Alg. 9.6]: x = x0 + Z y with z_j = M^{-1} v_j and y
-/// minimising |beta e1 - H y| (Givens rotations, updated per iteration, give
-/// that residual without forming x). One product with K and one application
-/// of M per iteration, where BiCGSTAB needs two of each; the price is the
+/// GMRES with right preconditioning [Saad2003, Alg. 9.5]: x = x0 + M^{-1} V y
+/// with y minimising |beta e1 - H y| (Givens rotations, updated per
+/// iteration, give that residual without forming x). One product with K and
+/// one application of M per iteration, where BiCGSTAB needs two of each, and
+/// one more application of M per restart cycle, to form x; the price is the
 /// modified Gram-Schmidt against the basis, O(j n) at iteration j, and
-/// 2 restart + 1 vectors of memory. Deterministic at any thread count: every
+/// restart + 3 vectors of memory. Deterministic at any thread count: every
 /// thread gets the same dot products and repeats the small dense algebra.
 template <class Preconditioner>
 KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x,
@@ -208,10 +213,9 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
   const Eigen::Index n = K.rows();
   const auto m = static_cast<std::size_t>(std::max(1, restart));
   if (work.v.size() != m + 1) work.v.assign(m + 1, team::Vector());
-  if (work.z.size() != m) work.z.assign(m, team::Vector());
   for (auto& v : work.v) v.resize(n);
-  for (auto& z : work.z) z.resize(n);
   work.w.resize(n);
+  work.z.resize(n);
   team::DotScratch& scratch = work.scratch;
   scratch.reserve(n);
   Real b_norm2 = 0, r_norm2 = 0;
@@ -236,8 +240,8 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
       // book: gmres_arnoldi
       for (; j < m && k < max_iterations; ++j) {
         ++k;
-        M.apply(work.v[j], work.z[j]);
-        team::multiply(K, work.z[j], work.w);
+        M.apply(work.v[j], work.z);
+        team::multiply(K, work.z, work.w);
         for (std::size_t i = 0; i <= j; ++i) {  // modified Gram-Schmidt
           const Real hij = team::dot(scratch, turn, work.w, work.v[i]);
           h(i, j) = hij;
@@ -271,15 +275,20 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
         }
       }
       // book: end gmres_arnoldi
-      // y = H^{-1} g (upper triangular, j x j), x += Z y
+      // y = H^{-1} g (upper triangular, j x j), x += M^{-1} (V y)
       for (std::size_t r = j; r-- > 0;) {
         Real t = g[r];
         for (std::size_t c = r + 1; c < j; ++c) t -= h(r, c) * y[c];
         y[r] = h(r, r) != 0 ? t / h(r, r) : 0.0;
       }
-      team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
-        for (std::size_t c = 0; c < j; ++c) x.segment(a, len) += y[c] * work.z[c].segment(a, len);
-      });
+      if (j > 0) {
+        team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
+          work.w.segment(a, len) = y[0] * work.v[0].segment(a, len);
+          for (std::size_t c = 1; c < j; ++c) work.w.segment(a, len) += y[c] * work.v[c].segment(a, len);
+        });
+        M.apply(work.w, work.z);
+        team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) { x.segment(a, len) += work.z.segment(a, len); });
+      }
       team::residual(K, x, b, v0);  // the true residual starts the next cycle
       beta = std::sqrt(team::dot(scratch, turn, v0, v0));
       // If the rotations said converged but the true residual did not follow

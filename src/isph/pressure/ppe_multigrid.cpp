@@ -213,51 +213,68 @@ Real jacobi_spectral_bound(const Matrix& K, const Eigen::VectorXd& inv_diag) {
 }
 
 
-// C = A B (row-major, Gustavson's row-by-row product) in one pass: each
-// thread takes a contiguous range of rows, gathers each row in a dense
-// accumulator over C's columns (a marker says which are live) and appends it
-// to buffers of its own; the ranges are then copied into C in order. Each
-// entry sums its terms in the order of A's row and then B's, so C is the
-// same at any thread count. `Columns::Sorted` sorts each row's columns, as
-// Eigen's look-ups (diagonal(), coeff()) need; the intermediate R K of the
-// Galerkin product is only multiplied again, which needs no order, and its
-// rows are the longest of the set-up (about 90 entries): `Columns::AsFound`
-// keeps them in the order they were first met, and saves their sort.
-enum class Columns { Sorted, AsFound };
-Matrix sparse_product(const Matrix& A, const Matrix& B, Columns order) {
-  const auto n = static_cast<int>(A.rows());
-  const auto m = static_cast<int>(B.cols());
-  const int *ao = A.outerIndexPtr(), *ai = A.innerIndexPtr();
-  const int *bo = B.outerIndexPtr(), *bi = B.innerIndexPtr();
-  const Real *av = A.valuePtr(), *bv = B.valuePtr();
-  struct Accumulator {
-    std::vector<int> marker;
-    std::vector<Real> sum;
+// Step 4: K_c = R K P with R = P^T, row by row (Gustavson's row-by-row
+// product, twice), in one pass: each thread takes a contiguous range of the
+// coarse rows (rows_in_parallel); row c of R K is gathered in a dense
+// accumulator over the fine columns (a marker says which are live), its
+// columns kept in the order first met (they are only multiplied again, so
+// they need no sort), and is multiplied by P at once into a second
+// accumulator over the coarse columns, whose columns are sorted, as Eigen's
+// look-ups (diagonal(), coeff()) need. Each entry sums its terms in the order
+// of R's row, then K's, then P's, so K_c is the same at any thread count,
+// and the same bits as the two products one after the other with R K
+// stored, which this replaced: R K, the largest matrix of a set-up, is never
+// formed (at 1e5 unknowns 22 MB, and as much again in its row buffers:
+// massif).
+Matrix galerkin_product(const Matrix& R, const Matrix& K, const Matrix& P) {
+  const auto n = static_cast<int>(R.rows());
+  const auto fine = static_cast<int>(K.cols());
+  const auto m = static_cast<int>(P.cols());
+  const int *ro = R.outerIndexPtr(), *ri = R.innerIndexPtr();
+  const int *ko = K.outerIndexPtr(), *ki = K.innerIndexPtr();
+  const int *po = P.outerIndexPtr(), *pi = P.innerIndexPtr();
+  const Real *rv = R.valuePtr(), *kv = K.valuePtr(), *pv = P.valuePtr();
+  struct Accumulators {
+    std::vector<int> fine_marker, fine_columns, coarse_marker;
+    std::vector<Real> fine_sum, coarse_sum;
   };
-  auto make_state = [m] {
-    return Accumulator{std::vector<int>(static_cast<std::size_t>(m), -1),
-                       std::vector<Real>(static_cast<std::size_t>(m), 0.0)};
+  auto make_state = [fine, m] {
+    return Accumulators{std::vector<int>(static_cast<std::size_t>(fine), -1), {},
+                        std::vector<int>(static_cast<std::size_t>(m), -1),
+                        std::vector<Real>(static_cast<std::size_t>(fine), 0.0),
+                        std::vector<Real>(static_cast<std::size_t>(m), 0.0)};
   };
   return rows_in_parallel(n, m, make_state,
-                          [&](Accumulator& acc, int i, std::vector<int>& columns, std::vector<Real>& values) {
-                            const std::size_t begin = columns.size();
-                            for (int k = ao[i]; k < ao[i + 1]; ++k) {
-                              const int j = ai[k];
-                              for (int l = bo[j]; l < bo[j + 1]; ++l) {
-                                const auto c = static_cast<std::size_t>(bi[l]);
-                                if (acc.marker[c] != i) {
-                                  acc.marker[c] = i;
-                                  acc.sum[c] = 0;
-                                  columns.push_back(bi[l]);
+                          [&](Accumulators& acc, int c, std::vector<int>& columns, std::vector<Real>& values) {
+                            acc.fine_columns.clear();
+                            for (int k = ro[c]; k < ro[c + 1]; ++k) {  // row c of R K
+                              const int i = ri[k];
+                              for (int l = ko[i]; l < ko[i + 1]; ++l) {
+                                const auto j = static_cast<std::size_t>(ki[l]);
+                                if (acc.fine_marker[j] != c) {
+                                  acc.fine_marker[j] = c;
+                                  acc.fine_sum[j] = 0;
+                                  acc.fine_columns.push_back(ki[l]);
                                 }
-                                acc.sum[c] += av[k] * bv[l];
+                                acc.fine_sum[j] += rv[k] * kv[l];
                               }
                             }
-                            if (order == Columns::Sorted) {
-                              std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
+                            const std::size_t begin = columns.size();
+                            for (const int j : acc.fine_columns) {  // times P
+                              const Real t = acc.fine_sum[static_cast<std::size_t>(j)];
+                              for (int l = po[j]; l < po[j + 1]; ++l) {
+                                const auto d = static_cast<std::size_t>(pi[l]);
+                                if (acc.coarse_marker[d] != c) {
+                                  acc.coarse_marker[d] = c;
+                                  acc.coarse_sum[d] = 0;
+                                  columns.push_back(pi[l]);
+                                }
+                                acc.coarse_sum[d] += t * pv[l];
+                              }
                             }
+                            std::sort(columns.begin() + static_cast<std::ptrdiff_t>(begin), columns.end());
                             for (std::size_t a = begin; a < columns.size(); ++a) {
-                              values.push_back(acc.sum[static_cast<std::size_t>(columns[a])]);
+                              values.push_back(acc.coarse_sum[static_cast<std::size_t>(columns[a])]);
                             }
                             return static_cast<int>(columns.size() - begin);
                           });
@@ -273,6 +290,12 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
   if (K.rows() != K.cols()) throw std::invalid_argument("SmoothedAggregationAmg: the matrix is not square");
   times_ = {};
   fine_ = &K;  // level 0 reads the caller's matrix (no copy)
+  // The levels of the last set-up go first, not as they are overwritten: at
+  // a rebuild they would otherwise sit beside the new ones' work space.
+  for (Level& level : levels_) {
+    Matrix().swap(level.A);
+    Matrix().swap(level.P);
+  }
   // Room for every level up front: growing the vector would copy the levels
   // (their matrices), the largest allocation of a set-up (heaptrack).
   levels_.reserve(static_cast<std::size_t>(params_.max_levels));
@@ -300,32 +323,43 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       // book: prolongation_step
       const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
       fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega);
-      fine.R = fine.P.transpose();
       // book: end prolongation_step
       times_.prolongation += seconds_since(t0);
     }
     const auto t0 = std::chrono::steady_clock::now();
     // book: galerkin
     // (R K) P rather than R (K P): R K has a row per coarse node, about a
-    // sixth of the rows of K P, and its temporary is the smaller by as much
-    // (measured on the still tank's PPE, ppe_solver_benchmark --tank: R (K P)
-    // took 10-20 % longer at 1e4 and 1e5 unknowns). Leaving R K's rows
-    // unsorted (they are only multiplied again) made the set-up at 1e5
-    // unknowns 25 % faster; it changes the order of the sums of K_c and so
-    // the round-off (errata E-20 has what that did to Fig. 5's run).
-    Matrix Ac = sparse_product(sparse_product(levels_[l].R, op(l), Columns::AsFound), levels_[l].P, Columns::Sorted);
+    // sixth of the rows of K P (measured on the still tank's PPE,
+    // ppe_solver_benchmark --tank: R (K P) took 10-20 % longer at 1e4 and
+    // 1e5 unknowns), and each of its rows is multiplied by P as soon as it
+    // is summed (galerkin_product), so it is never stored. Leaving R K's
+    // rows unsorted made the set-up at 1e5 unknowns 25 % faster; it changes
+    // the order of the sums of K_c and so the round-off (errata E-20 has
+    // what that did to Fig. 5's run). R = P^T is needed here only: the cycle
+    // restricts with P itself (team::multiply_transpose).
+    Matrix Ac;
+    {
+      const Matrix R = levels_[l].P.transpose();
+      Ac = galerkin_product(R, op(l), levels_[l].P);
+    }
     // book: end galerkin
     times_.galerkin += seconds_since(t0);
     if (levels_.size() == l + 1) levels_.emplace_back();
     ++l;
     levels_[l].A = std::move(Ac);
     levels_[l].P.resize(0, 0);
-    levels_[l].R.resize(0, 0);
   }
   levels_.resize(l + 1);
   const auto t0 = std::chrono::steady_clock::now();
   coarse_lu_.compute(Eigen::MatrixXd(op(levels_.size() - 1)));
   times_.coarse = seconds_since(t0);
+  plan_team(omp_get_max_threads());
+}
+
+void SmoothedAggregationAmg::plan_team(int threads) {
+  for (Level& level : levels_) {
+    if (level.P.rows() > 0 && level.plan.threads != threads) level.plan = team::transpose_plan(level.P, threads);
+  }
 }
 
 void SmoothedAggregationAmg::refresh_finest(const Matrix& K) {
@@ -335,6 +369,7 @@ void SmoothedAggregationAmg::refresh_finest(const Matrix& K) {
   fine_ = &K;
   levels_.front().inv_diag = inverse_diagonal(K);
   if (levels_.size() == 1) coarse_lu_.compute(Eigen::MatrixXd(K));
+  plan_team(omp_get_max_threads());  // a no-op unless the thread count changed
 }
 
 SmoothedAggregationAmg::Hierarchy SmoothedAggregationAmg::hierarchy() const {
@@ -378,7 +413,6 @@ void SmoothedAggregationAmg::restore(Hierarchy h) {
   levels_.front().r.resize(h.fine_rows);
   for (std::size_t l = 0; l < coarse; ++l) {
     levels_[l].P = std::move(h.prolongations[l]);
-    levels_[l].R = levels_[l].P.transpose();
     Level& c = levels_[l + 1];
     c.A = std::move(h.coarse_operators[l]);
     c.inv_diag = inverse_diagonal(c.A);
@@ -388,6 +422,7 @@ void SmoothedAggregationAmg::restore(Hierarchy h) {
   }
   // With one level the LU is of the finest K, made by refresh_finest.
   if (coarse > 0) coarse_lu_.compute(Eigen::MatrixXd(levels_.back().A));
+  plan_team(omp_get_max_threads());
 }
 
 // One V(1,1)-cycle on level l for K_l x = b from x = 0; every loop is a
@@ -408,7 +443,7 @@ void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) co
   });
   team::residual(A, x, b, L.r);
   const Level& C = levels_[l + 1];
-  team::multiply(L.R, L.r, C.b);  // restrict
+  team::multiply_transpose(L.P, L.plan, L.r, C.b);  // restrict: C.b = P^T r
   cycle(l + 1, C.b, C.x);
   team::multiply_add(L.P, C.x, x);  // prolong and correct
   team::residual(A, x, b, L.r);

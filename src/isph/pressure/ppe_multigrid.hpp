@@ -65,6 +65,7 @@ iteration count stays nearly flat in N.
 #include <Eigen/Sparse>
 #include <vector>
 
+#include "isph/pressure/team_linear_algebra.hpp"
 #include "isph/sph/types.hpp"
 
 namespace isph {
@@ -108,7 +109,7 @@ class SmoothedAggregationAmg {
     std::vector<std::reference_wrapper<const Matrix>> prolongations, coarse_operators;
   };
   [[nodiscard]] HierarchyView hierarchy_view() const;
-  /// Take a saved hierarchy: R, the inverse diagonals and the coarsest LU are
+  /// Take a saved hierarchy: the inverse diagonals and the coarsest LU are
   /// recomputed from it as setup() computes them. Call refresh_finest(K)
   /// before the next apply(). Throws std::invalid_argument if the levels do
   /// not fit together.
@@ -132,11 +133,13 @@ class SmoothedAggregationAmg {
  private:
   struct Level {
     Matrix A;        // the operator of this level (the finest: *fine_)
-    Matrix P, R;     // to the next coarser level (empty on the coarsest), R = P^T
+    Matrix P;        // to the next coarser level (empty on the coarsest)
+    team::TransposePlan plan;  // P^T r by P's rows on a team (R = P^T is not kept)
     Vector inv_diag;
     mutable Vector x, b, r;  // work vectors of the cycle (x, b: of the coarser levels)
   };
   void cycle(std::size_t level, const Vector& b, Vector& x) const;
+  void plan_team(int threads);
   [[nodiscard]] const Matrix& op(std::size_t l) const { return l == 0 ? *fine_ : levels_[l].A; }
 
   Parameters params_;

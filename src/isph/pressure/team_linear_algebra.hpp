@@ -17,7 +17,10 @@ row by row, hence exact per row already).
 */
 #pragma once
 
+#include <omp.h>
+
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <vector>
 
 #include "isph/sph/types.hpp"
@@ -68,6 +71,96 @@ inline void residual(const Matrix& A, const Vector& x, const Vector& b, Vector& 
 /// y += A x.
 inline void multiply_add(const Matrix& A, const Vector& x, Vector& y) {
   for_each_row_product(A, x, [&y](int i, Real s) { y[i] += s; });
+}
+
+/// For y = A^T x without A^T stored (multiply_transpose): the rows of A are
+/// shared among the team in contiguous ranges, thread t the rows
+/// [n t / T, n (t + 1) / T), and a column whose entries all lie in one
+/// thread's range is summed by that thread alone. The few columns that
+/// straddle two ranges (the aggregates at a range's edge) are summed after
+/// that by one thread, over their entries in row order.
+struct TransposePlan {
+  int threads = 0;                 ///< the team size it was made for (0: none yet)
+  std::vector<char> shared;        ///< per column: touched by the rows of two threads
+  std::vector<int> deferred;       ///< the entries of shared columns, in row order
+  std::vector<int> deferred_row;   ///< the row of each
+};
+
+/// First row of thread t's range of n rows in a team of `threads`.
+inline int team_row_begin(int n, int t, int threads) {
+  return static_cast<int>(static_cast<long>(n) * t / threads);
+}
+
+/// The plan of A for a team of `threads` (outside a parallel region).
+inline TransposePlan transpose_plan(const Matrix& A, int threads) {
+  TransposePlan plan;
+  plan.threads = std::max(threads, 1);
+  const auto n = static_cast<int>(A.rows());
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  std::vector<int> owner(static_cast<std::size_t>(A.cols()), -1);
+  plan.shared.assign(static_cast<std::size_t>(A.cols()), 0);
+  for (int t = 0; t < plan.threads; ++t) {
+    for (int i = team_row_begin(n, t, plan.threads); i < team_row_begin(n, t + 1, plan.threads); ++i) {
+      for (int k = outer[i]; k < outer[i + 1]; ++k) {
+        int& o = owner[static_cast<std::size_t>(inner[k])];
+        if (o == -1) o = t;
+        if (o != t) plan.shared[static_cast<std::size_t>(inner[k])] = 1;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (plan.shared[static_cast<std::size_t>(inner[k])]) {
+        plan.deferred.push_back(k);
+        plan.deferred_row.push_back(i);
+      }
+    }
+  }
+  return plan;
+}
+
+/// y = A^T x, x and y distinct. Every entry of y is summed from 0 over the
+/// rows of A in increasing order, on one thread, which is the order of the
+/// row-by-row product with A^T stored (multiply): the same bits, at any
+/// number of threads. Without a plan for this team's size the product runs
+/// on one thread of it.
+inline void multiply_transpose(const Matrix& A, const TransposePlan& plan, const Vector& x, Vector& y) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const Real* value = A.valuePtr();
+  const auto n = static_cast<int>(A.rows());
+  const int threads = omp_get_num_threads();
+  auto serial = [&] {
+    y.setZero();
+    for (int i = 0; i < n; ++i) {
+      for (int k = outer[i]; k < outer[i + 1]; ++k) y[inner[k]] += value[k] * x[i];
+    }
+  };
+  if (threads == 1) {
+    serial();
+    return;
+  }
+  if (plan.threads != threads) {
+#pragma omp single
+    serial();
+    return;
+  }
+  const auto m = static_cast<int>(A.cols());
+#pragma omp for schedule(static)
+  for (int c = 0; c < m; ++c) y[c] = 0;
+  const int t = omp_get_thread_num();
+  const char* shared = plan.shared.data();
+  for (int i = team_row_begin(n, t, threads); i < team_row_begin(n, t + 1, threads); ++i) {
+    for (int k = outer[i]; k < outer[i + 1]; ++k) {
+      if (!shared[inner[k]]) y[inner[k]] += value[k] * x[i];
+    }
+  }
+#pragma omp single
+  for (std::size_t d = 0; d < plan.deferred.size(); ++d) {
+    const int k = plan.deferred[d];
+    y[inner[k]] += value[k] * x[plan.deferred_row[d]];
+  }
 }
 
 /// f(first, length) over the blocks of [0, n), shared among the team: the

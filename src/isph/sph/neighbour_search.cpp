@@ -11,6 +11,15 @@ namespace isph {
 
 namespace {
 
+// The buffer of a neighbour list grown to exactly `size` entries. A plain
+// resize() would let the vector double its capacity, and the list, resized
+// down to its pairs after the search, would keep up to twice the memory it
+// uses (at 1e5 particles 18 MB held for 8 MB of pairs: massif).
+void grow(std::vector<Index>& buffer, std::size_t size) {
+  buffer.reserve(size);
+  buffer.resize(size);
+}
+
 // The one neighbour predicate of the suite (see the header).
 inline bool within_support(Real xi, Real yi, Real xj, Real yj, Real support2) {
   const Real dx = xi - xj;
@@ -118,6 +127,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
   const std::size_t m = std::min(listed, n);
   out.offset.assign(n + 1, 0);
   scratch_.resize(static_cast<std::size_t>(std::max(omp_get_max_threads(), 1)));
+  scratch_size_.resize(scratch_.size(), 0);
   // One distance test per candidate pair: each thread fills its own block of
   // particles into a buffer of its own, then the blocks are copied into place.
   // The result is the same list, in the same order, as a count-then-fill of
@@ -125,10 +135,13 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
 #pragma omp parallel
   {
     const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-    // One thread fills the list itself: no second copy of it.
-    std::vector<Index>& mine =
-        threads == 1 ? out.index : scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    // The first thread's block is the front of the list: it fills the list
+    // itself, and the others' buffers, freed once copied, are the only
+    // second copy, of their blocks (sized from the last search, which a
+    // step's motion hardly changes).
+    std::vector<Index>& mine = t == 0 ? out.index : scratch_[t];
+    if (t > 0) grow(mine, scratch_size_[t]);
     const std::size_t begin = m * t / threads, end = m * (t + 1) / threads;
     const Real support2 = support_ * support_;
     std::size_t count = 0;  // entries of `mine` in use (its size is the capacity)
@@ -143,7 +156,7 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
       for (std::size_t by = y0; by <= y1; ++by) {
         const std::size_t first = cell_start_[x0 + nx_ * by];
         const std::size_t last = cell_start_[x1 + nx_ * by + 1];
-        if (mine.size() < count + (last - first)) mine.resize((count + (last - first)) * 5 / 4 + 1024);
+        if (mine.size() < count + (last - first)) grow(mine, (count + (last - first)) * 5 / 4 + 1024);
         Index* dst = mine.data();
         // Branch-free: every candidate is written, and the end moves on only
         // for a neighbour (about a third of them: a branch would mispredict).
@@ -162,7 +175,11 @@ void CellLinkedList::find_neighbours(std::span<const Real> x, std::span<const Re
       counts_to_offsets(out.offset);
       out.index.resize(out.offset[n]);
     }
-    if (threads > 1 && end > begin) std::copy_n(mine.begin(), count, out.index.begin() + out.offset[begin]);
+    if (t > 0) {
+      if (end > begin) std::copy_n(mine.begin(), count, out.index.begin() + out.offset[begin]);
+      scratch_size_[t] = count + count / 16 + 1024;
+      std::vector<Index>().swap(mine);
+    }
   }
 }
 

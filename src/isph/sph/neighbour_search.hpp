@@ -98,9 +98,12 @@ class CellLinkedList {
   std::vector<Index> sorted_;      // particle indices ordered by cell
   std::vector<Index> cell_of_;     // flat cell index of each particle
   std::vector<Real> sorted_x_, sorted_y_;  // positions in the order of sorted_
-  // One neighbour buffer per thread, kept between calls (no allocation per
-  // step); find_neighbours is therefore not safe to call concurrently.
+  // The neighbour buffers of threads 1, 2, ... (thread 0 fills the list
+  // itself), allocated once a call at the size the last call needed and
+  // freed when copied; find_neighbours is therefore not safe to call
+  // concurrently.
   mutable std::vector<std::vector<Index>> scratch_;
+  mutable std::vector<std::size_t> scratch_size_;
 };
 
 /// O(N^2) reference: test every pair. For tests and the benchmark baseline.
