@@ -38,7 +38,8 @@ directions M^{-1} v_j are not kept (the flexible variant [Saad2003,
 Alg. 9.6] keeps them, for an M that changes between iterations; ours is
 one fixed linear cycle): x is formed as x0 + M^{-1} (V y), one more cycle a
 restart cycle, in place of restart vectors of memory, about 100 bytes a
-particle at 12 iterations (REPORT.md, Performance, the memory at 1e6). Measured on the gate of Table 2 at
+particle at 12 iterations (README, "Speed, threads and the PPE solver":
+the memory at 1e6). Measured on the gate of Table 2 at
 the same tolerance (1e-6, multigrid): 12.6 GMRES iterations a step against
 7.6 BiCGSTAB ones, i.e. 12.6 multigrid cycles against 15.3
 (REPORT.md, Performance).
