@@ -21,8 +21,9 @@ vector operations on one thread and opens a parallel region per product
 region); it reports the recurrence residual, not |b - K x|; and its
 iteration count restarts from 0 after a breakdown (research/code-review.md,
 R2). Here the whole solve is one parallel region (team_linear_algebra.hpp),
-deterministic at any thread count, and the residual reported is the true one,
-computed after the last iteration.
+or below kTeamSolveMinRows unknowns no region at all, deterministic at any
+thread count, and the residual reported is the true one, computed after the
+last iteration.
 
 GMRES (`solver.krylov = gmres`, the default) [Saad2003, Alg. 9.5] is the
 other method for a non-symmetric K. It builds an orthonormal basis V of the
@@ -45,6 +46,8 @@ the same tolerance (1e-6, multigrid): 12.6 GMRES iterations a step against
 (REPORT.md, Performance).
 */
 #pragma once
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -98,6 +101,25 @@ class JacobiPreconditioner {
 inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
 // book: end team_threshold
 
+/// Run `solve` (the body of a solve, made of the team kernels) on a team of
+/// every thread when the system has kTeamSolveMinRows unknowns or more, and
+/// otherwise on this thread alone, outside any parallel region. Not as a
+/// parallel region of one thread (`omp parallel if`): there every barrier of
+/// the kernels still ends in a futex system call (libgomp wakes the team's
+/// waiters even when there are none), 37 an iteration, 123e3 in the dam
+/// break (strace -c), about 5 % of its run; outside a region the kernels'
+/// work-sharing constructs have no barrier at all. The arithmetic is the same
+/// either way, so are the bits.
+template <class Solve>
+inline void run_on_team_if_large(Eigen::Index n, Solve&& solve) {
+  if (n >= kTeamSolveMinRows && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    solve();
+  } else {
+    solve();
+  }
+}
+
 /// The work vectors of bicgstab, kept by a caller that solves every step so
 /// that no solve allocates them anew.
 struct BicgstabWorkspace {
@@ -120,8 +142,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
   v.setZero();
   Real b_norm2 = 0, r_norm2 = 0;  // written once, by one thread
   int iterations = 0;
-#pragma omp parallel if (n >= kTeamSolveMinRows)
-  {
+  run_on_team_if_large(n, [&] {
     int turn = 0;
     const Real bn2 = team::dot(scratch, turn, b, b);  // every thread gets the same value
     team::residual(K, x, b, r);
@@ -186,7 +207,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
       b_norm2 = bn2;
       r_norm2 = true2;
     }
-  }
+  });
   return krylov_report(iterations, b_norm2, r_norm2, tol);
 }
 
@@ -221,8 +242,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
   scratch.reserve(n);
   Real b_norm2 = 0, r_norm2 = 0;
   int iterations = 0;
-#pragma omp parallel if (n >= kTeamSolveMinRows)
-  {
+  run_on_team_if_large(n, [&] {
     int turn = 0;
     std::vector<Real> H((m + 1) * m, 0.0), g(m + 1, 0.0), cs(m, 0.0), sn(m, 0.0), y(m, 0.0);
     auto h = [&](std::size_t i, std::size_t j) -> Real& { return H[i * m + j]; };
@@ -302,7 +322,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
       b_norm2 = bn2;
       r_norm2 = true2;
     }
-  }
+  });
   return krylov_report(iterations, b_norm2, r_norm2, tol);
 }
 
