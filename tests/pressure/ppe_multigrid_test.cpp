@@ -265,6 +265,30 @@ TEST(Multigrid, RestrictionFromTheProlongationsRowsIsTheTransposesBits) {
   }
 }
 
+// Property: a solver that set up one matrix and then another (a rebuild,
+// as every few steps of a run) solves the second on a team of two bit for
+// bit as a fresh solver on one thread: nothing of the first set-up (its
+// levels, the plans of its restrictions) is left to act on the second.
+TEST(Multigrid, ARebuildOnATeamSolvesAsAFreshSetUp) {
+  const TankPpe first(0.001), second(0.001, 0.15, 0.14);
+  ASSERT_GE(second.K.rows(), kTeamSolveMinRows);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  SmoothedAggregationAmg rebuilt;
+  rebuilt.setup(first.K);
+  rebuilt.setup(second.K);
+  team::Vector x2 = team::Vector::Zero(second.K.rows());
+  const KrylovReport r2 = bicgstab(second.K, second.b, x2, rebuilt, 1e-8, 5000);
+  omp_set_num_threads(1);
+  team::Vector x1;
+  const KrylovReport r1 = solve_amg(second, x1, 1e-8);
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(r2.converged);
+  EXPECT_EQ(r1.iterations, r2.iterations);
+  EXPECT_EQ(r1.residual, r2.residual);
+  for (Eigen::Index i = 0; i < x1.size(); ++i) ASSERT_EQ(x1[i], x2[i]) << "unknown " << i;
+}
+
 // Property: a hierarchy saved and restored into another object (as a
 // checkpoint does) preconditions bit for bit as the one that was set up:
 // the same cycle output, with the finest level refreshed from a matrix other

@@ -290,17 +290,14 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
   if (K.rows() != K.cols()) throw std::invalid_argument("SmoothedAggregationAmg: the matrix is not square");
   times_ = {};
   fine_ = &K;  // level 0 reads the caller's matrix (no copy)
-  // The levels of the last set-up go first, not as they are overwritten: at
-  // a rebuild they would otherwise sit beside the new ones' work space.
-  for (Level& level : levels_) {
-    Matrix().swap(level.A);
-    Matrix().swap(level.P);
-  }
+  // The levels of the last set-up go first, all of them (their matrices and
+  // the plans of their restrictions, which are of their P only): at a
+  // rebuild they would otherwise sit beside the new ones' work space.
+  levels_.clear();
   // Room for every level up front: growing the vector would copy the levels
   // (their matrices), the largest allocation of a set-up (heaptrack).
   levels_.reserve(static_cast<std::size_t>(params_.max_levels));
-  levels_.resize(1);
-  levels_.front().A.resize(0, 0);
+  levels_.emplace_back();
   std::size_t l = 0;
   while (true) {
     {
@@ -344,12 +341,10 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
     }
     // book: end galerkin
     times_.galerkin += seconds_since(t0);
-    if (levels_.size() == l + 1) levels_.emplace_back();
+    levels_.emplace_back();
     ++l;
     levels_[l].A = std::move(Ac);
-    levels_[l].P.resize(0, 0);
   }
-  levels_.resize(l + 1);
   const auto t0 = std::chrono::steady_clock::now();
   coarse_lu_.compute(Eigen::MatrixXd(op(levels_.size() - 1)));
   times_.coarse = seconds_since(t0);
