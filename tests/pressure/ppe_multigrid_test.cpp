@@ -127,8 +127,9 @@ TEST(Multigrid, IterationsNearlyIndependentOfResolutionSec4) {
 
 // Property: the hierarchy coarsens (several levels, fewer unknowns on each)
 // without filling in: the operator complexity of smoothed aggregation in 2-D
-// is about 1.3-1.5 (measured 1.31-1.37); 2 would mean the aggregates have
-// collapsed to pairs or the coarse operators have filled in.
+// is about 1.3-1.5 untruncated (measured 1.31-1.37) and 1.2 with the
+// truncation of step 3 (measured 1.18-1.20); 2 would mean the aggregates
+// have collapsed to pairs or the coarse operators have filled in.
 TEST(Multigrid, HierarchyCoarsensWithoutFillSec4) {
   const TankPpe t(0.00175);
   SmoothedAggregationAmg amg;
@@ -204,6 +205,55 @@ TEST(Gmres, RestartsConvergeAndCountAcrossRestartsSec4) {
 TEST(Gmres, SameBitsAtOneAndTwoThreads) {
   expect_same_bits_at_one_and_two_threads(
       [](const TankPpe& t, team::Vector& x, Real tol) { return solve_amg_gmres(t, x, tol); });
+}
+// Property: step 3's truncation drops from each row of P exactly the entries
+// below 0.1 of the row's largest and scales the others to the row's sum, so
+// that P carries a constant as the untruncated P does. Checked row by row
+// against the untruncated P of the same K (the aggregates are the same: they
+// depend on K alone), to 1e-14 of the row's largest entry: the test sums and
+// scales in the order of the code, the tolerance only leaves the order free.
+// The truncated hierarchy must be lighter and still converge (measured at
+// dx = 1.75 mm: 47269 entries of P cut to 18600, operator complexity 1.345
+// to 1.189, 10 BiCGSTAB iterations to 1e-8): at most 0.6 of the entries.
+TEST(Multigrid, TruncatedProlongationKeepsItsLargeEntriesAndRowSumsSec4) {
+  const TankPpe t(0.00175);
+  SmoothedAggregationAmg::Parameters untruncated;
+  untruncated.truncation = 0;
+  SmoothedAggregationAmg full(untruncated), cut;
+  ASSERT_EQ(cut.parameters().truncation, 0.1);  // the default
+  full.setup(t.K);
+  cut.setup(t.K);
+  const team::Matrix P = full.hierarchy().prolongations[0];
+  const team::Matrix Q = cut.hierarchy().prolongations[0];
+  ASSERT_EQ(P.rows(), Q.rows());
+  ASSERT_EQ(P.cols(), Q.cols());
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    Real largest = 0, total = 0, kept = 0;
+    for (team::Matrix::InnerIterator it(P, i); it; ++it) {
+      largest = std::max(largest, std::abs(it.value()));
+      total += it.value();
+    }
+    for (team::Matrix::InnerIterator it(P, i); it; ++it) {
+      if (std::abs(it.value()) >= 0.1 * largest) kept += it.value();
+    }
+    team::Matrix::InnerIterator q(Q, i);
+    Real row_sum = 0;
+    for (team::Matrix::InnerIterator it(P, i); it; ++it) {
+      if (std::abs(it.value()) < 0.1 * largest) continue;
+      ASSERT_TRUE(q) << "row " << i << " lost column " << it.col();
+      ASSERT_EQ(q.col(), it.col()) << "row " << i;
+      EXPECT_NEAR(q.value(), it.value() * total / kept, 1e-14 * largest) << "row " << i;
+      row_sum += q.value();
+      ++q;
+    }
+    EXPECT_FALSE(q) << "row " << i << " has a column the untruncated row drops";
+    EXPECT_NEAR(row_sum, total, 1e-14 * largest) << "row " << i;
+  }
+  EXPECT_LT(static_cast<double>(Q.nonZeros()), 0.6 * static_cast<double>(P.nonZeros()));
+  EXPECT_LT(cut.operator_complexity(), full.operator_complexity());
+  team::Vector x = team::Vector::Zero(t.K.rows());
+  const KrylovReport k = bicgstab(t.K, t.b, x, cut, 1e-8, 5000);
+  EXPECT_TRUE(k.converged);
 }
 
 // Property: the coarse operator of a set-up is the Galerkin product P^T K P

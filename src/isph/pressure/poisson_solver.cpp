@@ -271,6 +271,9 @@ KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params)
     if (k.converged) return k;
     x_ = guess_;
   }
+  SmoothedAggregationAmg::Parameters amg_params = amg_.parameters();
+  amg_params.truncation = params.amg_truncation;
+  amg_.set_parameters(amg_params);
   amg_.setup(A_);
   amg_rows_ = A_.rows();
   amg_age_ = 1;

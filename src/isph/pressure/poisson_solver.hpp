@@ -123,6 +123,9 @@ struct PpeParameters {
   /// amg: the multigrid set-up of one step is reused for at most this many
   /// solves (fewer if the iterations grow, poisson_solver.cpp).
   int amg_rebuild_steps = 10;
+  /// amg: entries of the prolongation below this fraction of their row's
+  /// largest are dropped (ppe_multigrid.hpp, step 3; 0 keeps them all).
+  Real amg_truncation = 0.1;
   /// Where P = 0 is imposed (free_surface_pressure.hpp, errata E-13).
   FreeSurfacePressure free_surface_pressure = FreeSurfacePressure::DirichletOnParticles;
   UnanchoredGroups unanchored_groups = UnanchoredGroups::Fail;

@@ -146,7 +146,7 @@ Matrix rows_in_parallel(int n, int cols, MakeState&& make_state, BuildRow&& buil
 // so a row costs its entries of K plus a sort of its few columns; each column
 // receives its terms in the order of K's row, whatever the thread count.
 Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
-                             const std::vector<int>& agg, int coarse, Real omega) {
+                             const std::vector<int>& agg, int coarse, Real omega, Real truncation) {
   const auto n = static_cast<int>(K.rows());
   const int* outer = K.outerIndexPtr();
   const int* inner = K.innerIndexPtr();
@@ -183,12 +183,34 @@ Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
   return rows_in_parallel(n, coarse, gather,
                           [&](RowGather& g, int i, std::vector<int>& columns, std::vector<Real>& values) {
                             const int c = build_row(i, g);
-                            for (int k = 0; k < c; ++k) {
-                              const int col = g.columns[static_cast<std::size_t>(k)];
-                              columns.push_back(col);
-                              values.push_back(g.sum[static_cast<std::size_t>(col)]);
+                            auto entry = [&](int k) { return g.sum[static_cast<std::size_t>(g.columns[static_cast<std::size_t>(k)])]; };
+                            if (truncation <= 0) {
+                              for (int k = 0; k < c; ++k) {
+                                columns.push_back(g.columns[static_cast<std::size_t>(k)]);
+                                values.push_back(entry(k));
+                              }
+                              return c;
                             }
-                            return c;
+                            // Step 3b: drop the entries below `truncation` times
+                            // the row's largest; scale the rest to the row's sum.
+                            Real largest = 0, total = 0, kept = 0;
+                            for (int k = 0; k < c; ++k) {
+                              largest = std::max(largest, std::abs(entry(k)));
+                              total += entry(k);
+                            }
+                            const Real floor = truncation * largest;
+                            for (int k = 0; k < c; ++k) {
+                              if (std::abs(entry(k)) >= floor) kept += entry(k);
+                            }
+                            const Real scale = kept != 0 ? total / kept : 1.0;
+                            int count = 0;
+                            for (int k = 0; k < c; ++k) {
+                              if (std::abs(entry(k)) < floor) continue;
+                              columns.push_back(g.columns[static_cast<std::size_t>(k)]);
+                              values.push_back(entry(k) * scale);
+                              ++count;
+                            }
+                            return count;
                           });
 }
 
@@ -319,7 +341,7 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       t0 = std::chrono::steady_clock::now();
       // book: prolongation_step
       const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
-      fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega);
+      fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega, params_.truncation);
       // book: end prolongation_step
       times_.prolongation += seconds_since(t0);
     }

@@ -28,7 +28,19 @@ step as the particles move, so the hierarchy is built from K alone
    Laplacian. One damped-Jacobi step smooths it,
    P = (I - omega D^{-1} K) P0,  omega = 4 / (3 rho(D^{-1} K)),
    with rho bounded by Gershgorin (<= 2 for a diagonally dominant row)
-   [VanekMandelBrezina1996, Eq. (4.1)].
+   [VanekMandelBrezina1996, Eq. (4.1)]. Then P is truncated: in each row
+   the entries below `truncation` (0.1) times the row's largest are
+   dropped, and the rest scaled to the row's old sum, so that P carries a
+   constant as it did. The smoothing step spreads each aggregate over a
+   ring of neighbours with small weights, and those entries cost more than
+   they give: they widen every coarse operator. Measured on the tank at
+   rest (ppe_solver_benchmark --tank, one thread): at 1e5 unknowns the
+   operator complexity fell from 1.37 to 1.20, the set-up from 0.165 to
+   0.072 s and the solve from 0.099 to 0.091 s, at 9 BiCGSTAB iterations
+   either way; on the dam break GMRES took 13.2 iterations a step instead of
+   12.6 and the PPE solve 0.80 of the time (0.05 and 0.15 did less well
+   at 1e5). Classical AMG truncates its interpolation the same way (hypre's
+   BoomerAMG by default, to 4 or 5 entries a row).
 4. *Coarse operator.* Galerkin, K_c = P^T K P, and the same again on K_c until
    at most `coarse_size` unknowns are left, which a dense LU solves.
 
@@ -80,10 +92,16 @@ class SmoothedAggregationAmg {
     Real jacobi_weight = 2.0 / 3.0;  ///< damping of the smoother
     int coarse_size = 64;       ///< at most this many unknowns: dense LU
     int max_levels = 25;
+    /// entries of P below this times their row's largest are dropped (0: none)
+    Real truncation = 0.1;
   };
 
   SmoothedAggregationAmg() = default;
   explicit SmoothedAggregationAmg(Parameters p) : params_(p) {}
+
+  [[nodiscard]] const Parameters& parameters() const { return params_; }
+  /// For the next setup() (a hierarchy built already is kept as it is).
+  void set_parameters(const Parameters& p) { params_ = p; }
 
   /// Build the hierarchy of K (square, positive diagonal). K is read, not
   /// copied: it must outlive every apply() until the next setup.
