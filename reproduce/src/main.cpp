@@ -176,6 +176,11 @@ int main(int argc, char** argv) {
       if (!only.empty() && std::find(only.begin(), only.end(), t.id) == only.end()) continue;
       std::printf("[%s]\n", t.id.c_str());
       const auto s0 = std::chrono::steady_clock::now();
+      // A target's directory holds what this run of it writes, and nothing
+      // older: a run that stops before its last output writes fewer frames,
+      // and the plot (which draws every frame it finds) and the report
+      // (which embeds a figure it finds) must not take an earlier run's.
+      fs::remove_all(out / t.id);
       t.make(ctx);
       book.timing(t.id, std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count());
     }

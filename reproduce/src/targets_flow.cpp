@@ -438,7 +438,21 @@ void fig10(Context& ctx) {
 // ------------------------------------------------------------ Fig. 5
 
 void fig5(Context& ctx) {
-  const Run& r = ctx.run("gate_wall", "gate_wall.json");
+  // The reach of this run is a matter of chance in the splash (E-23): of
+  // 20 runs that differ only in the round-off of the PPE solve, 16 to 18
+  // reach 0.53 s, the others stop between 0.27 and 0.52 s with a particle
+  // kicked out of a collapsing pair. One run is one draw, so the bound is on
+  // four: the scene, and the same scene solved to 1e-4 and to 1e-6 instead
+  // of 1e-5 and by BiCGSTAB instead of GMRES (changes of the answer far
+  // below its accuracy: under 1e-5 m in the gate's surface, Performance).
+  const std::vector<std::pair<std::string, std::vector<std::string>>> draws{
+      {"gate_wall", {}},
+      {"gate_wall_tol1e-4", {"solver.tolerance=1e-4"}},
+      {"gate_wall_tol1e-6", {"solver.tolerance=1e-6"}},
+      {"gate_wall_bicgstab", {"solver.krylov=bicgstab"}}};
+  std::vector<const Run*> runs;
+  for (const auto& [name, overrides] : draws) runs.push_back(&ctx.run(name, "gate_wall.json", overrides));
+  const Run& r = *runs.front();  // the figure: the scene as it is, as far as it went
   const fs::path dir = ctx.target_dir("fig5");
   write_solids(r, dir / "solids.csv");
   for (std::size_t k = 0; k < r.output_times.size(); ++k) {
@@ -451,56 +465,59 @@ void fig5(Context& ctx) {
   for (std::size_t i = 0; i < s.rows(); ++i) rows.push_back({s["t"][i], s["discharge_gate"][i], s["front_x"][i]});
   write_csv(dir / "discharge.csv", "discharge under the gate [m^2/s] and front position [m]", {"t", "q", "front"}, rows);
   ctx.book->record("fig5", "reached_time", r.outcome.simulated_time);
-  // Quasi-steady outflow: the coefficient of variation of the discharge over
-  // the last third of the paper's time (0.35-0.53 s), each step weighted by
-  // its dt (the step follows the flow, E-23).
-  double sum = 0, sum2 = 0, span = 0;
-  int n = 0;
   double courant_max = 0, pushed_out = 0, atmospheric = 0;
   for (std::size_t i = 0; i < s.rows(); ++i) {
     courant_max = std::max(courant_max, s["courant"][i]);
     pushed_out += s["pushed_out"][i];
     atmospheric += s["ppe_atmospheric"][i];
-    if (s["t"][i] < 0.35) continue;
-    const double w = s["dt"][i], q = s["discharge_gate"][i];
-    sum += w * q;
-    sum2 += w * q * q;
-    span += w;
-    ++n;
   }
-  const double mean = span > 0 ? sum / span : NAN;
-  ctx.book->record("fig5", "discharge_cv_late",
-                   n > 10 && r.outcome.simulated_time > 0.525
-                       ? std::sqrt(std::max(sum2 / span - mean * mean, 0.0)) / mean
-                       : NAN);
   ctx.book->record("fig5", "steps", static_cast<double>(r.outcome.steps));
   ctx.book->record("fig5", "courant_max", courant_max);
   ctx.book->record("fig5", "pushed_out", pushed_out);
   ctx.book->record("fig5", "atmospheric", atmospheric);
-  if (r.outcome.status != RunOutcome::Status::Completed) ctx.book->remark("fig5", "The run stopped: " + r.outcome.message);
-  // The reach under changes of round-off only: the same run with the PPE
-  // solved to 1e-4 and 1e-6 instead of 1e-5, and by BiCGSTAB instead of
-  // GMRES (the surface moves by less than 1e-5 m between them on the gate,
-  // Performance). At the paper's fixed 1 ms two of these four runs stopped
-  // before 0.53 s (E-23); a reach that is the flow's, not the rounding's,
-  // is reached by all.
-  const std::vector<std::pair<std::string, std::vector<std::string>>> perturbed{
-      {"gate_wall_tol1e-4", {"solver.tolerance=1e-4"}},
-      {"gate_wall_tol1e-6", {"solver.tolerance=1e-6"}},
-      {"gate_wall_bicgstab", {"solver.krylov=bicgstab"}}};
+  if (r.outcome.status != RunOutcome::Status::Completed) ctx.book->remark("fig5", "The scene's run stopped: " + r.outcome.message);
   int reaching = 0;
+  const Run* first_reaching = nullptr;
   std::string reaches;
-  for (const auto& [name, overrides] : perturbed) {
-    const Run& p = ctx.run(name, "gate_wall.json", overrides);
-    reaching += p.outcome.status == RunOutcome::Status::Completed ? 1 : 0;
+  for (std::size_t d = 0; d < runs.size(); ++d) {
+    const Run& p = *runs[d];
+    const bool reached = p.outcome.status == RunOutcome::Status::Completed && p.outcome.simulated_time > 0.525;
+    reaching += reached ? 1 : 0;
+    if (reached && first_reaching == nullptr) first_reaching = &p;
     std::ostringstream o;
-    o << (reaches.empty() ? "" : "; ") << overrides.front() << ": " << std::setprecision(3)
-      << p.outcome.simulated_time << " s" << (p.outcome.message.empty() ? "" : " (" + p.outcome.message + ")");
+    o << (reaches.empty() ? "" : "; ") << (draws[d].second.empty() ? "the scene" : draws[d].second.front()) << ": "
+      << std::setprecision(3) << p.outcome.simulated_time << " s"
+      << (p.outcome.message.empty() ? "" : " (" + p.outcome.message + ")");
     reaches += o.str();
   }
-  ctx.book->record("fig5", "perturbed_reaching", reaching);
-  ctx.book->remark("fig5", "The reach with the round-off changed (the same scene, the PPE's tolerance or Krylov method "
-                           "changed): " + reaches + ".");
+  ctx.book->record("fig5", "runs_reaching", reaching);
+  ctx.book->remark("fig5", "The reach of the four runs (the scene, and the scene with its PPE's tolerance or Krylov "
+                           "method changed): " + reaches + ".");
+  // Quasi-steady outflow: the coefficient of variation of the discharge over
+  // the last third of the paper's time (0.35-0.53 s), each step weighted by
+  // its dt (the step follows the flow, E-23), of the first of the four runs
+  // (in the order above) that reached 0.53 s.
+  double cv = NAN;
+  if (first_reaching != nullptr) {
+    const Table f = read_csv(first_reaching->dir / "steps.csv");
+    double sum = 0, sum2 = 0, span = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < f.rows(); ++i) {
+      if (f["t"][i] < 0.35) continue;
+      const double w = f["dt"][i], q = f["discharge_gate"][i];
+      sum += w * q;
+      sum2 += w * q * q;
+      span += w;
+      ++n;
+    }
+    const double mean = span > 0 ? sum / span : NAN;
+    if (n > 10) cv = std::sqrt(std::max(sum2 / span - mean * mean, 0.0)) / mean;
+    if (first_reaching != runs.front()) {
+      ctx.book->remark("fig5", "The variation of the discharge is that of the first run that reached 0.53 s: " +
+                                   first_reaching->dir.filename().string() + ".");
+    }
+  }
+  ctx.book->record("fig5", "discharge_cv_late", cv);
 }
 
 }  // namespace

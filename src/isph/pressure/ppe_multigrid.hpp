@@ -137,7 +137,7 @@ class SmoothedAggregationAmg {
   void apply(const Vector& r, Vector& z) const { cycle(0, r, z); }
 
   [[nodiscard]] int levels() const { return static_cast<int>(levels_.size()); }
-  /// Sum of the non-zeros of every level over those of the finest (~1.3-1.6).
+  /// Sum of the non-zeros of every level over those of the finest (~1.2 with the truncation of step 3, 1.3-1.4 without).
   [[nodiscard]] double operator_complexity() const;
   /// Rows of the finest level (its residual vector has one per row; the
   /// finest operator itself may not be known yet, after restore()).
