@@ -559,13 +559,14 @@ double run_memory_mib(double particles) {
   // Peak resident memory measured with /usr/bin/time -v, the tank at rest to
   // four steps with outputs at the first and the last (the defaults: GMRES +
   // multigrid; particles, neighbour list, PPE matrix and hierarchy, Krylov
-  // basis, the checkpoint and outputs streamed to disk): 989 and 981 bytes
-  // a particle at 1.15e5 and 1.01e6 particles on one thread, 996 and 1005 on
-  // two. (Before, 1264 and 1225 at one thread: the GMRES kept its
-  // preconditioned directions, the multigrid R = P^T and R K, the
-  // neighbour list twice its pairs' room and, at two threads, a malloc arena
-  // a thread. Before the outputs were streamed, 2180 at 1e5.)
-  return (1005.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
+  // basis, the checkpoint and outputs streamed to disk): 912 and 890 bytes
+  // a particle at 1.14e5 and 1.01e6 particles on one thread, 917 and 912 on
+  // two. (Before the multigrid's prolongation was truncated, 989 and 981 at
+  // one thread, 996 and 1005 at two; before that 1264 and 1225 at one: the
+  // GMRES kept its preconditioned directions, the multigrid R = P^T and
+  // R K, the neighbour list twice its pairs' room and, at two threads, a
+  // malloc arena a thread. Before the outputs were streamed, 2180 at 1e5.)
+  return (917.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
 }
 
 double memory_limit_mib(const Scene& scene) {

@@ -109,7 +109,7 @@ struct ResourceEstimate {
 [[nodiscard]] double wcsph_sound_speed_estimate(const SceneSetup& setup);
 
 /// Peak resident memory of a run of n particles [MiB], as measured
-/// (README, "Speed"): 1005 bytes a particle plus 8 MiB for the program.
+/// (README, "Speed"): 917 bytes a particle plus 8 MiB for the program.
 [[nodiscard]] double run_memory_mib(double particles);
 
 /// The memory a run of the scene may use [MiB]: run.memory_limit_mib, or
