@@ -120,5 +120,50 @@ TEST(ErrorIndex, SameBitsAtAnyThreadCount) {
   omp_set_num_threads(threads_before);
 }
 
+// Property: the pass that computes the viscous term and the continuity rates
+// together (sph_operators.hpp; StepWorkspace runs it at the end of a step,
+// for E_d and for the next step's viscous term) gives the bits of the two
+// passes it replaces: the viscous acceleration of viscous_acceleration and
+// the E_d of density_error_index, exactly, with wall neighbours seen
+// (no-slip) and left out (free slip). Two columns of wall particles make the
+// two wall rules differ; a swirl makes every term non-zero.
+TEST(ErrorIndex, OnePassWithTheViscousTermGivesTheBitsOfTwoPasses) {
+  Block b(30);
+  for (std::size_t i = 0; i < b.s.size(); ++i) {
+    b.s.vx[i] = std::sin(37.0 * b.s.y[i]) + 0.1 * b.s.x[i];
+    b.s.vy[i] = std::cos(23.0 * b.s.x[i] * b.s.y[i] + 1.0);
+    if (b.s.x[i] < 1.5 * kDx) {
+      b.s.kind[i] = ParticleKind::Wall;
+      b.s.rho[i] = kRho0;
+      b.s.vx[i] = b.s.vy[i] = 0.0;
+    }
+  }
+  const Real mu = 1e-3, eta = 0.1 * b.kernel.h();
+  const std::size_t n = b.s.size();
+  std::vector<Real> ax_no_slip(n);
+  for (const bool fluid_only : {false, true}) {
+    std::vector<Real> ax1(n), ay1(n), ax2(n), ay2(n), rate(n);
+    viscous_acceleration(b.s, b.nl, b.kernel, mu, eta, b.s.vx, b.s.vy, ax1, ay1, fluid_only);
+    const DensityErrorIndex two = density_error_index(b.s, b.nl, b.kernel, b.rho, kRho0, kDt);
+    viscous_acceleration_and_continuity_rate(b.s, b.nl, b.kernel, mu, eta, ax2, ay2, fluid_only, rate);
+    const DensityErrorIndex one = density_error_index_from_rates(b.s, rate, b.rho, kRho0, kDt);
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(ax1[i], ax2[i]) << "particle " << i << (fluid_only ? ", free slip" : ", no slip");
+      ASSERT_EQ(ay1[i], ay2[i]) << "particle " << i << (fluid_only ? ", free slip" : ", no slip");
+    }
+    EXPECT_NE(one.interior_continuity, 0.0);
+    EXPECT_EQ(one.interior_continuity, two.interior_continuity);
+    EXPECT_EQ(one.all_continuity, two.all_continuity);
+    EXPECT_EQ(one.interior_summation, two.interior_summation);
+    EXPECT_EQ(one.all_summation, two.all_summation);
+    EXPECT_EQ(one.interior_mean_abs_summation, two.interior_mean_abs_summation);
+    if (!fluid_only) {
+      ax_no_slip = ax1;
+    } else {
+      EXPECT_NE(ax_no_slip, ax1);  // the walls were seen in one and not the other
+    }
+  }
+}
+
 }  // namespace
 }  // namespace isph

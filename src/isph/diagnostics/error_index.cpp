@@ -37,6 +37,26 @@ constexpr std::size_t kSumBlock = 1024;
 DensityErrorIndex density_error_index(const ParticleSet& s, const NeighbourList& nl,
                                       const CubicSplineKernel2D& kernel,
                                       std::span<const Real> summation_density, Real rho0, Real dt) {
+  std::vector<Real> rate(s.size(), 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(s.size()); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    // book: error_index_particle
+    if (s.kind[i] != ParticleKind::Fluid) continue;
+    Real r = 0;  // d rho_i / dt = sum_j m_j (V_i - V_j) . grad_i W_ij
+    for (const Index j : nl.of(i)) {
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
+      r += s.m[j] * F * ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy);
+    }
+    rate[i] = r;
+    // book: end error_index_particle
+  }
+  return density_error_index_from_rates(s, rate, summation_density, rho0, dt);
+}
+
+DensityErrorIndex density_error_index_from_rates(const ParticleSet& s, std::span<const Real> continuity_rate,
+                                                 std::span<const Real> summation_density, Real rho0, Real dt) {
   const std::size_t n = s.size();
   std::vector<ErrorSums> blocks((n + kSumBlock - 1) / kSumBlock);
   const auto block_count = static_cast<std::ptrdiff_t>(blocks.size());
@@ -46,15 +66,8 @@ DensityErrorIndex density_error_index(const ParticleSet& s, const NeighbourList&
     const std::size_t first = static_cast<std::size_t>(b) * kSumBlock;
     const std::size_t last = std::min(n, first + kSumBlock);
     for (std::size_t i = first; i < last; ++i) {
-      // book: error_index_particle
       if (s.kind[i] != ParticleKind::Fluid) continue;
-      Real rate = 0;  // d rho_i / dt = sum_j m_j (V_i - V_j) . grad_i W_ij
-      for (const Index j : nl.of(i)) {
-        const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-        const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
-        rate += s.m[j] * F * ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy);
-      }
-      const Real e_cont = dt * rate / rho0;  // (rho_{t+1} - rho0)/rho0, Eq. (24) with Eq. (20)
+      const Real e_cont = dt * continuity_rate[i] / rho0;  // (rho_{t+1} - rho0)/rho0, Eq. (24) with Eq. (20)
       const Real e_sum = (summation_density[i] - rho0) / rho0;
       sums.all_cont += e_cont;
       sums.all_sum += e_sum;
@@ -65,7 +78,6 @@ DensityErrorIndex density_error_index(const ParticleSet& s, const NeighbourList&
         sums.in_abs += std::abs(e_sum);
         ++sums.n_in;
       }
-      // book: end error_index_particle
     }
     blocks[static_cast<std::size_t>(b)] = sums;
   }

@@ -46,4 +46,12 @@ struct DensityErrorIndex {
                                                     std::span<const Real> summation_density,
                                                     Real rho0, Real dt);
 
+/// The same from the continuity rates sum_j m_j (V_i - V_j) . grad_i W_ij of
+/// every particle, computed elsewhere (viscous_acceleration_and_continuity_rate
+/// computes them in the viscous term's pass): the bits of density_error_index.
+[[nodiscard]] DensityErrorIndex density_error_index_from_rates(const ParticleSet& s,
+                                                               std::span<const Real> continuity_rate,
+                                                               std::span<const Real> summation_density,
+                                                               Real rho0, Real dt);
+
 }  // namespace isph

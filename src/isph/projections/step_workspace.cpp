@@ -18,6 +18,7 @@ void resize_all(std::size_t n, V&... v) {
 }  // namespace
 
 void StepWorkspace::search_and_density() {
+  viscous_ready_ = false;  // new neighbours: the viscous term of error_index_and_next_viscous is stale
   auto t0 = Clock::now();
   cells_.build(s_.x, s_.y);
   cells_.find_neighbours(s_.x, s_.y, nl_, first_dummy());
@@ -56,8 +57,11 @@ std::size_t StepWorkspace::first_dummy() const {
 void StepWorkspace::body_and_viscous_acceleration(Real dt) {
   const auto t0 = Clock::now();
   resize_all(s_.size(), ax_, ay_);
-  viscous_acceleration(s_, nl_, kernel_, params_.fluid.mu, params_.eta(), s_.vx, s_.vy, ax_, ay_,
-                       !params_.no_slip);  // Eq. (6)
+  if (!viscous_ready_) {  // else computed with the last step's error index, from this very state
+    viscous_acceleration(s_, nl_, kernel_, params_.fluid.mu, params_.eta(), s_.vx, s_.vy, ax_, ay_,
+                         !params_.no_slip);  // Eq. (6)
+  }
+  viscous_ready_ = false;
   if (params_.repulsion.from == RepulsionFrom::WallLines) {
     add_wall_line_repulsion(s_, map_, params_.repulsion, params_.dx, dt, ax_, ay_);
   } else {
@@ -166,8 +170,17 @@ ShiftSummary StepWorkspace::shift_particles(Real dt) {
   return summary;
 }
 
-DensityErrorIndex StepWorkspace::error_index(Real dt) const {
-  return density_error_index(s_, nl_, kernel_, rho_sum_, params_.fluid.rho0, dt);
+DensityErrorIndex StepWorkspace::error_index_and_next_viscous(Real dt) {
+  if (params_.scheme == Scheme::WeaklyCompressible) {  // its step computes its own viscous term
+    return density_error_index(s_, nl_, kernel_, rho_sum_, params_.fluid.rho0, dt);
+  }
+  const auto t0 = Clock::now();
+  resize_all(s_.size(), ax_, ay_, rate_);
+  viscous_acceleration_and_continuity_rate(s_, nl_, kernel_, params_.fluid.mu, params_.eta(), ax_, ay_,
+                                           !params_.no_slip, rate_);  // Eqs. (6), (20)
+  viscous_ready_ = true;
+  timings.update += since(t0);
+  return density_error_index_from_rates(s_, rate_, rho_sum_, params_.fluid.rho0, dt);
 }
 
 }  // namespace isph

@@ -86,7 +86,13 @@ class StepWorkspace {
   /// search (at r*) and the surface flags of the step; none: nothing moves.
   ShiftSummary shift_particles(Real dt);
   /// Eq. (24) at the current state, after search_and_density and flag_free_surface.
-  [[nodiscard]] DensityErrorIndex error_index(Real dt) const;
+  /// E_d of Eq. (24) for the state at the end of a step, and, in the same
+  /// pass over the pairs, the viscous acceleration of that state: the one
+  /// the next step starts from, which body_and_viscous_acceleration then
+  /// takes instead of computing it again (unless a search came between).
+  /// The bits are those of the two passes apart; one pass instead of two
+  /// saves about 4 % of a step (REPORT.md, Performance).
+  [[nodiscard]] DensityErrorIndex error_index_and_next_viscous(Real dt);
 
   [[nodiscard]] const NeighbourList& neighbours() const { return nl_; }
   [[nodiscard]] const CubicSplineKernel2D& kernel() const { return kernel_; }
@@ -117,6 +123,8 @@ class StepWorkspace {
   PressurePoissonSolver ppe_;
   std::vector<Real> rho_sum_, x0_, y0_, vx0_, vy0_, ax_, ay_, source_;  // ax_, ay_ also hold grad P
   std::vector<Real> shift_x_, shift_y_;  // the shifts of one shifting phase
+  std::vector<Real> rate_;  // continuity rates of the error index's pass
+  bool viscous_ready_ = false;  // ax_, ay_ hold the viscous term of the present state
 };
 
 }  // namespace isph

@@ -152,7 +152,7 @@ StepReport Simulation::step() {
       ws_.flag_free_surface();
     }
   }
-  r.error = ws_.error_index(r.dt);
+  r.error = ws_.error_index_and_next_viscous(r.dt);  // and the next step's viscous term, in one pass
   r.penetrations = count_wall_penetrations(s_, map_);
   for (std::size_t i = 0; i < s_.size(); ++i) {
     if (outside_domain(i)) ++r.outside_domain;

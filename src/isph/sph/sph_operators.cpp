@@ -92,4 +92,31 @@ void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
   }
 }
 
+void viscous_acceleration_and_continuity_rate(const ParticleSet& s, const NeighbourList& nl,
+                                              const CubicSplineKernel2D& kernel, Real mu, Real eta,
+                                              std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only,
+                                              std::span<Real> rate_out) {
+  const Real eta2 = eta * eta;
+  const Real mu_i_plus_mu_j = 2.0 * mu;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Real ax = 0, ay = 0, rate = 0;
+    for (const Index j : nl.of(i)) {
+      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      const Real r2 = dx * dx + dy * dy;
+      const Real F = kernel.dWdr_over_r(std::sqrt(r2));
+      rate += s.m[j] * F * ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy);  // Eq. (20)
+      if (fluid_only && s.kind[j] != ParticleKind::Fluid) continue;
+      const Real rho_sum = s.rho[i] + s.rho[j];
+      const Real c = 4.0 * s.m[j] * mu_i_plus_mu_j * (F * r2) / (rho_sum * rho_sum * (r2 + eta2));  // Eq. (6)
+      ax += c * (s.vx[i] - s.vx[j]);
+      ay += c * (s.vy[i] - s.vy[j]);
+    }
+    ax_out[i] = ax;
+    ay_out[i] = ay;
+    rate_out[i] = rate;
+  }
+}
+
 }  // namespace isph

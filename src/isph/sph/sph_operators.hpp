@@ -76,6 +76,17 @@ void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
                           std::span<const Real> vx, std::span<const Real> vy,
                           std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only = false);
 
+/// viscous_acceleration and, in the same pass over the pairs, the continuity
+/// rate of every particle, rate_i = sum_j m_j (V_i - V_j) . grad_i W_ij
+/// (Eq. 20's right-hand side, which E_d of Eq. (24) reads: error_index.hpp),
+/// each to the bits of its own pass. The state at the end of a step is the
+/// one the next step's viscous term reads, so one pass serves both
+/// (StepWorkspace::error_index_and_next_viscous).
+void viscous_acceleration_and_continuity_rate(const ParticleSet& s, const NeighbourList& nl,
+                                              const CubicSplineKernel2D& kernel, Real mu, Real eta,
+                                              std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only,
+                                              std::span<Real> rate_out);
+
 /// (1/rho) grad P in the symmetric form (see the header), where particle i
 /// reads the pressure of neighbour j as p_seen(i, j) (a dummy's depends on
 /// who looks, boundaries.hpp). Inline template: one loop for every caller.
