@@ -91,7 +91,7 @@ class StepWorkspace {
   /// the next step starts from, which body_and_viscous_acceleration then
   /// takes instead of computing it again (unless a search came between).
   /// The bits are those of the two passes apart; one pass instead of two
-  /// saves about 4 % of a step (REPORT.md, Performance).
+  /// saved 4.5 % of the dam break's run and 3.5 % of the gate's (ab_timing.py).
   [[nodiscard]] DensityErrorIndex error_index_and_next_viscous(Real dt);
 
   [[nodiscard]] const NeighbourList& neighbours() const { return nl_; }
