@@ -1,5 +1,7 @@
 #include "isph/diagnostics/error_index.hpp"
 
+#include "isph/sph/sph_operators.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -37,21 +39,8 @@ constexpr std::size_t kSumBlock = 1024;
 DensityErrorIndex density_error_index(const ParticleSet& s, const NeighbourList& nl,
                                       const CubicSplineKernel2D& kernel,
                                       std::span<const Real> summation_density, Real rho0, Real dt) {
-  std::vector<Real> rate(s.size(), 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(s.size()); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    // book: error_index_particle
-    if (s.kind[i] != ParticleKind::Fluid) continue;
-    Real r = 0;  // d rho_i / dt = sum_j m_j (V_i - V_j) . grad_i W_ij
-    for (const Index j : nl.of(i)) {
-      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
-      r += s.m[j] * F * ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy);
-    }
-    rate[i] = r;
-    // book: end error_index_particle
-  }
+  std::vector<Real> rate(s.size());
+  continuity_rate(s, nl, kernel, rate);  // d rho_i / dt, Eq. (20)
   return density_error_index_from_rates(s, rate, summation_density, rho0, dt);
 }
 

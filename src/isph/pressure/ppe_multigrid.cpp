@@ -183,16 +183,12 @@ Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
   return rows_in_parallel(n, coarse, gather,
                           [&](RowGather& g, int i, std::vector<int>& columns, std::vector<Real>& values) {
                             const int c = build_row(i, g);
-                            auto entry = [&](int k) { return g.sum[static_cast<std::size_t>(g.columns[static_cast<std::size_t>(k)])]; };
-                            if (truncation <= 0) {
-                              for (int k = 0; k < c; ++k) {
-                                columns.push_back(g.columns[static_cast<std::size_t>(k)]);
-                                values.push_back(entry(k));
-                              }
-                              return c;
-                            }
-                            // Step 3b: drop the entries below `truncation` times
-                            // the row's largest; scale the rest to the row's sum.
+                            auto entry = [&](int k) {
+                              return g.sum[static_cast<std::size_t>(g.columns[static_cast<std::size_t>(k)])];
+                            };
+                            // Step 3's truncation: drop the entries below `truncation`
+                            // times the row's largest, scale the rest to the row's sum
+                            // (at truncation 0 nothing is dropped and the scale is 1).
                             Real largest = 0, total = 0, kept = 0;
                             for (int k = 0; k < c; ++k) {
                               largest = std::max(largest, std::abs(entry(k)));

@@ -66,57 +66,63 @@ void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
   }
 }
 
-void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
-                          const CubicSplineKernel2D& kernel, Real mu, Real eta,
-                          std::span<const Real> vx, std::span<const Real> vy,
-                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only) {
+namespace {
+// The pass of Eq. (6)'s viscous term and of the continuity rate
+// sum_j m_j (V_i - V_j) . grad_i W_ij (E_d's, Eq. 20): either or both, each
+// summed as it is alone, so the fused pass has the bits of the two apart.
+template <bool kViscous, bool kRate>
+void viscous_and_rate_pass(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
+                           Real mu, Real eta, std::span<const Real> vx, std::span<const Real> vy,
+                           std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only,
+                           std::span<Real> rate_out) {
   const Real eta2 = eta * eta;
   const Real mu_i_plus_mu_j = 2.0 * mu;  // constant viscosity
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    Real ax = 0, ay = 0;
+    Real ax = 0, ay = 0, rate = 0;
+    // book: viscous_and_rate_pair
     for (const Index j : nl.of(i)) {
-      if (fluid_only && s.kind[j] != ParticleKind::Fluid) continue;
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
       const Real r2 = dx * dx + dy * dy;
       const Real F = kernel.dWdr_over_r(std::sqrt(r2));
-      const Real rho_sum = s.rho[i] + s.rho[j];
-      // Eq. (6): 4 m_j (mu_i + mu_j) (r_ij . grad_i W_ij) / ((rho_i+rho_j)^2 (r^2+eta^2))
-      const Real c = 4.0 * s.m[j] * mu_i_plus_mu_j * (F * r2) / (rho_sum * rho_sum * (r2 + eta2));
-      ax += c * (vx[i] - vx[j]);
-      ay += c * (vy[i] - vy[j]);
+      if constexpr (kRate) rate += s.m[j] * F * ((vx[i] - vx[j]) * dx + (vy[i] - vy[j]) * dy);  // Eq. (20)
+      if constexpr (kViscous) {
+        if (fluid_only && s.kind[j] != ParticleKind::Fluid) continue;
+        const Real rho_sum = s.rho[i] + s.rho[j];
+        // Eq. (6): 4 m_j (mu_i + mu_j) (r_ij . grad_i W_ij) / ((rho_i+rho_j)^2 (r^2+eta^2))
+        const Real c = 4.0 * s.m[j] * mu_i_plus_mu_j * (F * r2) / (rho_sum * rho_sum * (r2 + eta2));
+        ax += c * (vx[i] - vx[j]);
+        ay += c * (vy[i] - vy[j]);
+      }
     }
-    ax_out[i] = ax;
-    ay_out[i] = ay;
+    // book: end viscous_and_rate_pair
+    if constexpr (kViscous) {
+      ax_out[i] = ax;
+      ay_out[i] = ay;
+    }
+    if constexpr (kRate) rate_out[i] = rate;
   }
+}
+}  // namespace
+
+void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
+                          const CubicSplineKernel2D& kernel, Real mu, Real eta,
+                          std::span<const Real> vx, std::span<const Real> vy,
+                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only) {
+  viscous_and_rate_pass<true, false>(s, nl, kernel, mu, eta, vx, vy, ax_out, ay_out, fluid_only, {});
+}
+
+void continuity_rate(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
+                     std::span<Real> rate_out) {
+  viscous_and_rate_pass<false, true>(s, nl, kernel, 0, 0, s.vx, s.vy, {}, {}, false, rate_out);
 }
 
 void viscous_acceleration_and_continuity_rate(const ParticleSet& s, const NeighbourList& nl,
                                               const CubicSplineKernel2D& kernel, Real mu, Real eta,
                                               std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only,
                                               std::span<Real> rate_out) {
-  const Real eta2 = eta * eta;
-  const Real mu_i_plus_mu_j = 2.0 * mu;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    Real ax = 0, ay = 0, rate = 0;
-    for (const Index j : nl.of(i)) {
-      const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      const Real r2 = dx * dx + dy * dy;
-      const Real F = kernel.dWdr_over_r(std::sqrt(r2));
-      rate += s.m[j] * F * ((s.vx[i] - s.vx[j]) * dx + (s.vy[i] - s.vy[j]) * dy);  // Eq. (20)
-      if (fluid_only && s.kind[j] != ParticleKind::Fluid) continue;
-      const Real rho_sum = s.rho[i] + s.rho[j];
-      const Real c = 4.0 * s.m[j] * mu_i_plus_mu_j * (F * r2) / (rho_sum * rho_sum * (r2 + eta2));  // Eq. (6)
-      ax += c * (s.vx[i] - s.vx[j]);
-      ay += c * (s.vy[i] - s.vy[j]);
-    }
-    ax_out[i] = ax;
-    ay_out[i] = ay;
-    rate_out[i] = rate;
-  }
+  viscous_and_rate_pass<true, true>(s, nl, kernel, mu, eta, s.vx, s.vy, ax_out, ay_out, fluid_only, rate_out);
 }
 
 }  // namespace isph

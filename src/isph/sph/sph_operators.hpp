@@ -76,6 +76,12 @@ void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
                           std::span<const Real> vx, std::span<const Real> vy,
                           std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only = false);
 
+/// The continuity rate of every particle, rate_i = sum_j m_j (V_i - V_j) .
+/// grad_i W_ij with V = (s.vx, s.vy): Eq. (20)'s right-hand side, which E_d
+/// of Eq. (24) reads (error_index.hpp).
+void continuity_rate(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
+                     std::span<Real> rate_out);
+
 /// viscous_acceleration and, in the same pass over the pairs, the continuity
 /// rate of every particle, rate_i = sum_j m_j (V_i - V_j) . grad_i W_ij
 /// (Eq. 20's right-hand side, which E_d of Eq. (24) reads: error_index.hpp),
