@@ -5,6 +5,7 @@ add_executable(isph_unit_tests
   sph/kernel_test.cpp
   sph/neighbour_search_test.cpp
   sph/sph_operators_test.cpp
+  sph/thread_choice_test.cpp
   boundaries/boundaries_test.cpp
   boundaries/free_surface_test.cpp
   boundaries/free_surface_pressure_test.cpp

@@ -303,6 +303,16 @@ RunOutcome run_scene(const std::string& path, const std::vector<std::string>& ov
   rj["binary_fnv1a64"] = hex64(running_binary_hash());
   rj["threads"] = omp_get_max_threads();
   rj["load_average_1min_at_start"] = std::isfinite(load_at_start) ? nlohmann::json(load_at_start) : nlohmann::json();
+  {
+    // Speed choices only, the bits the same either way (isph/sph/thread_choice.hpp).
+    const auto use = sim.workspace().ppe().team_use();
+    rj["thread_choice"] = {
+        {"policy", thread_choice_fixed() ? "fixed (ISPH_THREAD_CHOICE)" : "measured"},
+        {"steps_choosing", sim.thread_choice().pieces()},
+        {"steps_on_all_threads", sim.thread_choice().pieces_on_all_threads()},
+        {"ppe_solves_choosing", use.solves},
+        {"ppe_solves_on_team", use.team_solves}};
+  }
   rj["status"] = to_string(out.status);
   rj["message"] = out.message;
   rj["failure"] = out.failure.empty() ? nlohmann::json() : nlohmann::json(out.failure);

@@ -187,6 +187,16 @@ class PressurePoissonSolver {
   /// rebuilds) exactly when the solver that saved it would have.
   void restore(CarriedState state);
 
+  /// Krylov solves that chose between the team and this thread alone
+  /// (ThreadChoice, isph/sph/thread_choice.hpp), and how many of them ran on the team.
+  struct TeamUse {
+    long solves = 0, team_solves = 0;
+  };
+  [[nodiscard]] TeamUse team_use() const {
+    return {krylov_.chooser.pieces() + gmres_.chooser.pieces(),
+            krylov_.chooser.pieces_on_all_threads() + gmres_.chooser.pieces_on_all_threads()};
+  }
+
   [[nodiscard]] const Matrix& matrix() const { return A_; }  ///< -A, one row per unknown
   [[nodiscard]] const std::vector<int>& unknown_of() const { return unknown_of_; }
   [[nodiscard]] const std::vector<Index>& particle_of() const { return particle_of_; }

@@ -21,7 +21,7 @@ vector operations on one thread and opens a parallel region per product
 region); it reports the recurrence residual, not |b - K x|; and its
 iteration count restarts from 0 after a breakdown (research/code-review.md,
 R2). Here the whole solve is one parallel region (team_linear_algebra.hpp),
-or below kTeamSolveMinRows unknowns no region at all, deterministic at any
+or, where that is faster (run_on_team_or_alone), no region at all, deterministic at any
 thread count, and the residual reported is the true one, computed after the
 last iteration.
 
@@ -50,11 +50,13 @@ the same tolerance (1e-6, multigrid): 12.6 GMRES iterations a step against
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "isph/pressure/team_linear_algebra.hpp"
+#include "isph/sph/thread_choice.hpp"
 
 namespace isph {
 
@@ -96,28 +98,43 @@ class JacobiPreconditioner {
 /// Measured at 2 threads (2 cores): with the team from 1024 unknowns the dam
 /// break (5e3 unknowns) ran in 2.84 s instead of 3.24 s on an idle machine,
 /// but in 17.8 s instead of 6.1 s with the other core busy; from 16384 on, the
-/// tank of 1e5 particles runs 2.0 times faster at 2 threads than at 1.
+/// tank of 1e5 particles runs 2.0 times faster at 2 threads than at 1. So
+/// neither choice is right on every machine state, and a solver that solves
+/// every step measures both (ThreadChoice, run_on_team_or_alone);
+/// kTeamSolveMinRows is its first guess, and below kTeamMinRows a solve
+/// always runs alone.
 // book: team_threshold
 inline constexpr Eigen::Index kTeamSolveMinRows = 16384;
+inline constexpr Eigen::Index kTeamMinRows = 1024;
 // book: end team_threshold
 
 /// Run `solve` (the body of a solve, made of the team kernels) on a team of
-/// every thread when the system has kTeamSolveMinRows unknowns or more, and
-/// otherwise on this thread alone, outside any parallel region. Not as a
-/// parallel region of one thread (`omp parallel if`): there every barrier of
-/// the kernels still ends in a futex system call (libgomp wakes the team's
-/// waiters even when there are none), 37 an iteration, 123e3 in the dam
-/// break (strace -c), about 5 % of its run; outside a region the kernels'
-/// work-sharing constructs have no barrier at all. The arithmetic is the same
-/// either way, so are the bits.
+/// every thread or on this thread alone, outside any parallel region, as the
+/// choice says (isph/sph/thread_choice.hpp; from kTeamMinRows unknowns, its
+/// first guess the team from kTeamSolveMinRows), and tell it what the solve
+/// cost per iteration and unknown (`iterations`: written by the solve).
+/// Alone means outside any parallel region, not in a region of one thread
+/// (`omp parallel if`): there every barrier of the kernels still ends in a futex system call
+/// (libgomp wakes the team's waiters even when there are none), 37 an
+/// iteration, 123e3 in the dam break (strace -c), about 5 % of its run;
+/// outside a region the kernels' work-sharing constructs have no barrier at
+/// all. The arithmetic is the same either way, so are the bits.
 template <class Solve>
-inline void run_on_team_if_large(Eigen::Index n, Solve&& solve) {
-  if (n >= kTeamSolveMinRows && omp_get_max_threads() > 1) {
+inline void run_on_team_or_alone(ThreadChoice& choice, Eigen::Index n, const int& iterations,
+                                 Solve&& solve) {
+  if (n < kTeamMinRows) {
+    solve();
+    return;
+  }
+  const bool team = choice.all_threads_next(n >= kTeamSolveMinRows);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (team) {
 #pragma omp parallel
     solve();
   } else {
     solve();
   }
+  choice.record(team, seconds_since(t0) / (static_cast<double>(iterations + 1) * static_cast<double>(n)));
 }
 
 /// The work vectors of bicgstab, kept by a caller that solves every step so
@@ -125,6 +142,7 @@ inline void run_on_team_if_large(Eigen::Index n, Solve&& solve) {
 struct BicgstabWorkspace {
   team::Vector r, r0, p, v, y, z, t;
   team::DotScratch scratch;
+  ThreadChoice chooser;
 };
 
 /// Solve K x = b to |b - K x| <= tol |b| from the guess in x, with the
@@ -142,7 +160,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
   v.setZero();
   Real b_norm2 = 0, r_norm2 = 0;  // written once, by one thread
   int iterations = 0;
-  run_on_team_if_large(n, [&] {
+  run_on_team_or_alone(work.chooser, n, iterations, [&] {
     int turn = 0;
     const Real bn2 = team::dot(scratch, turn, b, b);  // every thread gets the same value
     team::residual(K, x, b, r);
@@ -217,6 +235,7 @@ struct GmresWorkspace {
   std::vector<team::Vector> v;
   team::Vector w, z;
   team::DotScratch scratch;
+  ThreadChoice chooser;
 };
 
 /// Solve K x = b to |b - K x| <= tol |b| from the guess in x by restarted
@@ -242,7 +261,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
   scratch.reserve(n);
   Real b_norm2 = 0, r_norm2 = 0;
   int iterations = 0;
-  run_on_team_if_large(n, [&] {
+  run_on_team_or_alone(work.chooser, n, iterations, [&] {
     int turn = 0;
     std::vector<Real> H((m + 1) * m, 0.0), g(m + 1, 0.0), cs(m, 0.0), sn(m, 0.0), y(m, 0.0);
     auto h = [&](std::size_t i, std::size_t j) -> Real& { return H[i * m + j]; };

@@ -1,5 +1,9 @@
 #include "isph/simulation/simulation.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -108,7 +112,25 @@ void Simulation::restore(SimulationState state) {
   }
 }
 
+// book: step_threads
 StepReport Simulation::step() {
+  // Every thread, or this one alone, as the last steps' cost per particle
+  // says (isph/sph/thread_choice.hpp): the bits are the same either way.
+  const int threads = omp_get_max_threads();
+  const bool all = thread_choice_.all_threads_next(true);
+  if (!all && threads > 1) omp_set_num_threads(1);
+  struct RestoreThreads {
+    int n;
+    ~RestoreThreads() { omp_set_num_threads(n); }
+  } restore{threads};
+  const auto t0 = std::chrono::steady_clock::now();
+  StepReport r = advance_one_step();
+  thread_choice_.record(all, seconds_since(t0) / static_cast<double>(std::max<std::size_t>(1, s_.size())));
+  return r;
+}
+// book: end step_threads
+
+StepReport Simulation::advance_one_step() {
   StepReport r;
   r.step = steps_ + 1;
   for (std::size_t i = 0; i < s_.size(); ++i) {

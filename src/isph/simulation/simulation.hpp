@@ -40,6 +40,7 @@ the walls is spray in the air, not outside.
 #include "isph/diagnostics/failure_detectors.hpp"
 #include "isph/projections/isph_parameters.hpp"
 #include "isph/sph/particles.hpp"
+#include "isph/sph/thread_choice.hpp"
 #include "isph/projections/projection.hpp"
 #include "isph/projections/step_workspace.hpp"
 
@@ -77,7 +78,9 @@ class Simulation {
   Simulation(ParticleSet particles, BoundaryMap map, IsphParameters params,
              BoundaryMap::Box flow_box);
 
-  /// Advance one step; throws RunFailure on a broken state.
+  /// Advance one step; throws RunFailure on a broken state. On every
+  /// thread or on this one alone, whichever the last steps found faster
+  /// (isph/sph/thread_choice.hpp; the same bits either way).
   StepReport step();
 
   /// A copy of the state between two steps.
@@ -101,8 +104,11 @@ class Simulation {
   [[nodiscard]] std::size_t initial_fluid() const { return initial_fluid_; }
   [[nodiscard]] Real initial_fluid_mass() const { return initial_mass_; }  ///< [kg per metre of depth]
   [[nodiscard]] const FailureDetectors& detectors() const { return detectors_; }
+  /// Steps that chose their threads, and of them those run on every thread.
+  [[nodiscard]] const ThreadChoice& thread_choice() const { return thread_choice_; }
 
  private:
+  StepReport advance_one_step();
   void check_state(const StepReport& r) const;
   /// A fluid particle more than a kernel support past the sides or below the
   /// bed of the flow's box (above it is open air: not outside).
@@ -121,6 +127,7 @@ class Simulation {
   std::size_t initial_fluid_ = 0;
   Real initial_mass_ = 0;
   FailureDetectors detectors_;
+  ThreadChoice thread_choice_;
 };
 
 /// The fluid particles and mass of a set (fluid kind only).
