@@ -32,6 +32,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_library(isph_flags INTERFACE)
 target_compile_options(isph_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                             -Wno-sign-conversion)
+# No errno from the math functions: nothing reads it, and without it each
+# sqrt of the pair loops is one instruction, not one and a test for a
+# negative argument with a call to set errno. The same values (IEEE sqrt
+# either way): the state checksums of the dam break and the gate are those
+# of the build without it (commit message).
+target_compile_options(isph_flags INTERFACE -fno-math-errno)
 if(ISPH_WERROR)
   target_compile_options(isph_flags INTERFACE -Werror)
 endif()
