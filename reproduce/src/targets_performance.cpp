@@ -47,7 +47,9 @@ target is written beside the numbers.
    threads, then both again while a thread of this program keeps a core
    busy (BusyCore: what another user's process does on a shared machine):
    the speed-up of 2 threads over 1, and each busy time over the idle
-   one-thread time. OUT/performance/threads.csv.
+   one-thread time; at 2 threads, how many steps and PPE solves the
+   measured choice of threads (thread_choice.hpp) ran on both.
+   OUT/performance/threads.csv.
 Quick mode (--quick): the dam break at dx = 0.05 m, the sweep at three
 coarse spacings (5 timed steps), the tolerance study at the quick spacing
 of every target (manifest "quick").
@@ -370,6 +372,7 @@ void threads_study(Context& ctx, const fs::path& dir) {
   double wall[4] = {NAN, NAN, NAN, NAN};
   double load[4] = {NAN, NAN, NAN, NAN};
   std::vector<std::vector<double>> rows;
+  std::ostringstream choices;  // what the measured choice of threads did at 2 threads
   int k = 0;
   for (const Configuration& c : configurations) {
     const Threads threads(c.threads);
@@ -380,6 +383,13 @@ void threads_study(Context& ctx, const fs::path& dir) {
     const bool completed = r.outcome.status == RunOutcome::Status::Completed;
     wall[k] = completed ? r.run_json["wall_time_s"].get<double>() : NAN;
     if (!completed) remark << "The dam break (" << c.name << ") did not complete: " << r.outcome.message << ". ";
+    if (c.threads > 1 && r.run_json.contains("thread_choice")) {  // isph/sph/thread_choice.hpp
+      const nlohmann::json& tc = r.run_json["thread_choice"];
+      choices << (choices.tellp() > 0 ? "; " : "") << (c.busy ? "busy" : "idle") << ": "
+              << tc.value("steps_on_all_threads", 0L) << " of " << tc.value("steps_choosing", 0L)
+              << " steps on both threads, " << tc.value("ppe_solves_on_team", 0L) << " of "
+              << tc.value("ppe_solves_choosing", 0L) << " PPE solves on the team";
+    }
     rows.push_back({static_cast<double>(c.threads), c.busy ? 1.0 : 0.0, wall[k], load[k]});
     ++k;
   }
@@ -399,7 +409,9 @@ void threads_study(Context& ctx, const fs::path& dir) {
          << " s (" << fixed(wall[3] / wall[0], 2) << " x the idle one-thread time). 1-minute load average before "
          << "each run: " << fixed(load[0], 2) << ", " << fixed(load[1], 2) << ", " << fixed(load[2], 2) << ", "
          << fixed(load[3], 2) << " (a load above the threads in use means someone else's process shared the cores "
-         << "too, and the two-thread times are then upper bounds).";
+         << "too, and the two-thread times are then upper bounds). At 2 threads each step, and each PPE solve of "
+         << "1024 unknowns or more, ran on both threads or on one, as the last ones measured cheaper "
+         << "(src/isph/sph/thread_choice.hpp; the same bits either way): " << choices.str() << ".";
   ctx.book->remark("performance", remark.str());
 }
 
