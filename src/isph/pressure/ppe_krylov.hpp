@@ -281,15 +281,26 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
       for (; j < m && k < max_iterations; ++j) {
         ++k;
         M.apply(work.v[j], work.z);
-        team::multiply(K, work.z, work.w);
-        for (std::size_t i = 0; i <= j; ++i) {  // modified Gram-Schmidt
-          const Real hij = team::dot(scratch, turn, work.w, work.v[i]);
+        // w = K z and modified Gram-Schmidt against the basis, each pass over
+        // the blocks fused with the dot product that follows it (the product
+        // with the first basis vector, each subtraction of a basis vector
+        // with the product against the next, the last with w . w, its norm):
+        // one pass and one barrier each, where two would give the same bits
+        // (each block's dot is taken of the same values, by the expression
+        // of team::dot).
+        Real hij = team::multiply_and_dot(scratch, turn, K, work.z, work.w, work.v[0]);
+        for (std::size_t i = 0; i <= j; ++i) {
           h(i, j) = hij;
-          team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
-            work.w.segment(a, len) -= hij * work.v[i].segment(a, len);
+          const team::Vector& vi = work.v[i];
+          const team::Vector& next = i < j ? work.v[i + 1] : work.w;
+          const Real coefficient = hij;
+          hij = scratch.reduce(n, turn, [&](Eigen::Index a, Eigen::Index last) {
+            const Eigen::Index len = last - a;
+            work.w.segment(a, len) -= coefficient * vi.segment(a, len);
+            return work.w.segment(a, len).dot(next.segment(a, len));
           });
         }
-        const Real hn = std::sqrt(team::dot(scratch, turn, work.w, work.w));
+        const Real hn = std::sqrt(hij);  // the last pass's product: w . w
         h(j + 1, j) = hn;
         if (hn > 0) {
           const Real inv = 1.0 / hn;

@@ -218,4 +218,23 @@ inline Real dot(DotScratch& scratch, int& turn, const Vector& a, const Vector& b
   });
 }
 
+/// y = A x, then y . c, in one pass over the fixed blocks of rows of the
+/// dot product (one barrier, not two): each row is summed as multiply sums
+/// it and each block's dot is team::dot's, so the bits are those of the two
+/// one after the other. x and y must differ.
+inline Real multiply_and_dot(DotScratch& scratch, int& turn, const Matrix& A, const Vector& x, Vector& y,
+                             const Vector& c) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const Real* value = A.valuePtr();
+  return scratch.reduce(A.rows(), turn, [&](Eigen::Index first, Eigen::Index last) {
+    for (auto i = static_cast<int>(first); i < static_cast<int>(last); ++i) {
+      Real s = 0;
+      for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
+      y[i] = s;
+    }
+    return y.segment(first, last - first).dot(c.segment(first, last - first));
+  });
+}
+
 }  // namespace isph::team
