@@ -206,39 +206,41 @@ TEST(Gmres, SameBitsAtOneAndTwoThreads) {
   expect_same_bits_at_one_and_two_threads(
       [](const TankPpe& t, team::Vector& x, Real tol) { return solve_amg_gmres(t, x, tol); });
 }
-// Below kTeamSolveMinRows a solver's first solve runs alone and its second
-// on the team (the choice's probe, isph/sph/thread_choice.hpp): the tank of
-// dx = 3.5 mm (2.3e3 unknowns, between kTeamMinRows and kTeamSolveMinRows)
-// solved twice from the same guess with one workspace at 2 threads must give
-// the same iterations, residual and solution bit for bit, for both Krylov
-// methods: the choice may follow the load only because it moves no bit.
+// Below kTeamSolveMinRows a solver's first two solves run alone and its
+// third on the team (the choice's probe, isph/sph/thread_choice.hpp): the
+// tank of dx = 3.5 mm (2.3e3 unknowns, between kTeamMinRows and
+// kTeamSolveMinRows) solved three times from the same guess with one
+// workspace at 2 threads (the multigrid set up at 2 threads, so that its
+// restriction has the team's plan) must give the same iterations, residual
+// and solution bit for bit, for both Krylov methods: the choice may follow
+// the load only because it moves no bit.
 TEST(Multigrid, TheMeasuredChoiceOfThreadsMovesNoBit) {
   if (thread_choice_fixed()) GTEST_SKIP() << "ISPH_THREAD_CHOICE=fixed in the environment";
   const TankPpe t(0.0035);
   ASSERT_GE(t.K.rows(), kTeamMinRows);
   ASSERT_LT(t.K.rows(), kTeamSolveMinRows);
-  SmoothedAggregationAmg amg;
-  amg.setup(t.K);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(2);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
   GmresWorkspace gmres_work;
   BicgstabWorkspace bicgstab_work;
-  team::Vector x[4];
-  KrylovReport r[4];
-  for (int k = 0; k < 4; ++k) {
+  team::Vector x[6];
+  KrylovReport r[6];
+  for (int k = 0; k < 6; ++k) {
     x[k] = team::Vector::Zero(t.K.rows());
-    r[k] = k < 2 ? gmres(t.K, t.b, x[k], amg, 1e-8, 500, 20, gmres_work)
+    r[k] = k < 3 ? gmres(t.K, t.b, x[k], amg, 1e-8, 500, 20, gmres_work)
                  : bicgstab(t.K, t.b, x[k], amg, 1e-8, 500, bicgstab_work);
   }
   omp_set_num_threads(threads);
-  EXPECT_EQ(gmres_work.chooser.pieces(), 2);
-  EXPECT_EQ(gmres_work.chooser.pieces_on_all_threads(), 1);  // the second solve, on the team
+  EXPECT_EQ(gmres_work.chooser.pieces(), 3);
+  EXPECT_EQ(gmres_work.chooser.pieces_on_all_threads(), 1);  // the third solve, on the team
   EXPECT_EQ(bicgstab_work.chooser.pieces_on_all_threads(), 1);
-  for (int k : {0, 2}) {
+  for (int k : {0, 3}) {  // the first solve of each method (alone) against its third (the team)
     EXPECT_TRUE(r[k].converged);
-    EXPECT_EQ(r[k].iterations, r[k + 1].iterations);
-    EXPECT_EQ(r[k].residual, r[k + 1].residual);
-    for (Eigen::Index i = 0; i < x[k].size(); ++i) ASSERT_EQ(x[k][i], x[k + 1][i]) << "solve " << k << ", unknown " << i;
+    EXPECT_EQ(r[k].iterations, r[k + 2].iterations);
+    EXPECT_EQ(r[k].residual, r[k + 2].residual);
+    for (Eigen::Index i = 0; i < x[k].size(); ++i) ASSERT_EQ(x[k][i], x[k + 2][i]) << "solve " << k << ", unknown " << i;
   }
 }
 

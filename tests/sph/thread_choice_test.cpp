@@ -32,14 +32,17 @@ int run_pieces(ThreadChoice& c, int count, double cost_alone, double cost_all) {
   return on_all;
 }
 
-// The first piece takes the first guess, the second the other mode; then the
-// cheaper mode runs, and the other is probed every 16 pieces while it comes
-// within half; a probe that loses by 10 times waits 16 x 10 = 160 pieces.
+// The first two pieces take the first guess (the first not measured), the
+// third the other mode; then the cheaper mode runs, and the other is probed
+// every 16 pieces while it comes within half; a probe that loses by 10
+// times waits 16 x 10 = 160 pieces.
 TEST(ThreadChoice, MeasuresBothThenRunsTheCheaperAndProbesTheOtherLessWhenItLoses) {
   if (thread_choice_fixed()) GTEST_SKIP() << "ISPH_THREAD_CHOICE=fixed in the environment";
   const WithThreads two(2);
   ThreadChoice c;
-  EXPECT_TRUE(c.all_threads_next(true));  // the first guess
+  EXPECT_TRUE(c.all_threads_next(true));  // the warm-up, in the first guess
+  c.record(true, 10.0);
+  EXPECT_TRUE(c.all_threads_next(true));  // the first guess, measured
   c.record(true, 10.0);
   EXPECT_FALSE(c.all_threads_next(true));  // the other mode, once
   c.record(false, 1.0);
@@ -55,8 +58,8 @@ TEST(ThreadChoice, MeasuresBothThenRunsTheCheaperAndProbesTheOtherLessWhenItLose
   }
   EXPECT_TRUE(c.all_threads_next(true));
   c.record(true, 10.0);
-  EXPECT_EQ(c.pieces(), 2 + 15 + 1 + 159 + 1);
-  EXPECT_EQ(c.pieces_on_all_threads(), 3);
+  EXPECT_EQ(c.pieces(), 3 + 15 + 1 + 159 + 1);
+  EXPECT_EQ(c.pieces_on_all_threads(), 4);
 }
 
 // When the other core frees itself, the next probe of every thread wins and
@@ -65,13 +68,42 @@ TEST(ThreadChoice, OneWinningProbeSwitchesModes) {
   if (thread_choice_fixed()) GTEST_SKIP() << "ISPH_THREAD_CHOICE=fixed in the environment";
   const WithThreads two(2);
   ThreadChoice c;
-  EXPECT_EQ(run_pieces(c, 2, 1.0, 10.0), 1);   // measured: every thread 10 times dearer
+  EXPECT_EQ(run_pieces(c, 3, 1.0, 10.0), 2);   // measured: every thread 10 times dearer
   EXPECT_EQ(run_pieces(c, 15, 1.0, 0.6), 0);   // alone until the probe 16 pieces on
   EXPECT_EQ(run_pieces(c, 1, 1.0, 0.6), 1);    // the probe, at 0.6: wins
   EXPECT_EQ(run_pieces(c, 15, 1.0, 0.6), 15);  // every thread from then on
   EXPECT_EQ(run_pieces(c, 1, 1.0, 0.6), 0);    // alone probed after 16: loses by 1/0.6 = 1.67,
   EXPECT_EQ(run_pieces(c, 31, 1.0, 0.6), 31);  // so the next probe waits 2 x 16 = 32 pieces
   EXPECT_EQ(run_pieces(c, 1, 1.0, 0.6), 0);
+}
+
+// The first piece pays for cold caches and starting threads: its cost must
+// not decide. A first piece 2000 times dearer on every thread, then every
+// thread twice as cheap as one: every thread wins (were the first measured,
+// its mean would stay above the one-thread cost and one thread would win).
+TEST(ThreadChoice, TheFirstPieceIsNotMeasured) {
+  if (thread_choice_fixed()) GTEST_SKIP() << "ISPH_THREAD_CHOICE=fixed in the environment";
+  const WithThreads two(2);
+  ThreadChoice c;
+  EXPECT_TRUE(c.all_threads_next(true));
+  c.record(true, 1000.0);
+  EXPECT_EQ(run_pieces(c, 2, 1.0, 0.5), 1);   // the first guess measured, then alone once
+  EXPECT_EQ(run_pieces(c, 15, 1.0, 0.5), 15);  // every thread
+}
+
+// Costs measured with two threads say nothing of three: a change of the
+// thread count starts the measurement again from the first guess.
+TEST(ThreadChoice, AnotherThreadCountStartsAgain) {
+  if (thread_choice_fixed()) GTEST_SKIP() << "ISPH_THREAD_CHOICE=fixed in the environment";
+  ThreadChoice c;
+  {
+    const WithThreads two(2);
+    EXPECT_EQ(run_pieces(c, 3, 1.0, 10.0), 2);
+    EXPECT_EQ(run_pieces(c, 10, 1.0, 10.0), 0);  // alone at two threads
+  }
+  const WithThreads three(3);
+  EXPECT_EQ(run_pieces(c, 2, 1.0, 10.0), 2);  // warm-up and first guess again
+  EXPECT_EQ(run_pieces(c, 1, 1.0, 10.0), 0);  // then the probe alone
 }
 
 // With one thread there is nothing to choose: every piece alone, none counted.

@@ -8,7 +8,9 @@
 // within 25 steps (errata E-13).
 // Reported: time per particle-step [us], beside the paper's Table 1
 // (568.83 s / (2276 particles x 170 steps) = 1470 us). Run with
-// OMP_NUM_THREADS=1 and =2 to compare thread counts:
+// OMP_NUM_THREADS=1 and =2 to compare thread counts (with
+// ISPH_THREAD_CHOICE=fixed, so that the two-thread steps are not run on one
+// thread where that measures cheaper; isph/sph/thread_choice.hpp):
 //   OMP_NUM_THREADS=1 build/verification/step_benchmark [steps] [amg|jacobi|ilut]
 #include <omp.h>
 

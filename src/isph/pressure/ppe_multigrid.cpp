@@ -370,6 +370,9 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
 }
 
 void SmoothedAggregationAmg::plan_team(int threads) {
+  // One thread restricts without a plan (team::multiply_transpose), and a
+  // step run alone (Simulation::step) must not throw away the team's.
+  if (threads < 2) return;
   for (Level& level : levels_) {
     if (level.P.rows() > 0 && level.plan.threads != threads) level.plan = team::transpose_plan(level.P, threads);
   }

@@ -21,13 +21,16 @@ The cost of a piece of work is its wall time over a size the caller gives
 (a step: per particle; a solve: per iteration and unknown). The mode in use
 keeps the mean of its measurements, weight 1/2 to the newest; a probe of
 the other mode replaces that mode's cost (its old one saw an old load), so
-that one probe is enough to switch. The first piece
-takes the caller's first guess, the second the other mode, and from then
-on the cheaper one, with the other tried again every `interval` pieces so
-that a change of load is seen. The interval is 16 while those probes come
-close; a probe that loses by more than half at least doubles it, to 16
-times its loss (a probe that took 20 times as long waits 320 pieces), at
-most 1024, so that probing costs a few per cent of a run whatever the load.
+that one probe is enough to switch. The first two pieces take the caller's
+first guess (the first, a warm-up of caches, allocations and the runtime's
+threads, is not measured), the third the other mode, and from then on the
+cheaper one, with the other tried again every `interval` pieces so that a
+change of load is seen. The interval is 16 while those probes come close,
+and again whenever the mode in use changes; a probe that loses by more than
+half at least doubles it, to 16 times its loss (a probe that took 20 times
+as long waits 320 pieces), at most 1024, so that probing costs a few per
+cent of a run whatever the load. Costs measured with another number of
+threads (omp_set_num_threads between pieces) are forgotten.
 
 With one thread (OMP_NUM_THREADS=1) nothing is measured and all runs alone.
 ISPH_THREAD_CHOICE=fixed in the environment turns the choice off: every
@@ -61,16 +64,30 @@ class ThreadChoice {
   /// one alone; `first_guess`: the mode of the first piece.
   [[nodiscard]] bool all_threads_next(bool first_guess) {
     probing_ = chose_ = false;
-    if (omp_get_max_threads() < 2) return false;
+    const int threads = omp_get_max_threads();
+    if (threads < 2) return false;
     if (thread_choice_fixed()) return first_guess;
     chose_ = true;
+    if (threads != threads_) {  // costs measured with another team size say nothing of this one
+      threads_ = threads;
+      cost_[0] = cost_[1] = -1.0;
+      interval_ = 16;
+      since_probe_ = 0;
+      warm_ = false;
+      best_ = -1;
+    }
     const int first = first_guess ? 1 : 0;
-    if (cost_[first] < 0) return first_guess;
+    if (!warm_ || cost_[first] < 0) return first_guess;
     if (cost_[1 - first] < 0) {  // the first measurement of the other mode: a probe
       probing_ = true;
       return !first_guess;
     }
     const int best = cost_[1] < cost_[0] ? 1 : 0;
+    if (best != best_) {  // a new mode in use: its probes start again at the shortest interval
+      best_ = best;
+      interval_ = 16;
+      since_probe_ = 0;
+    }
     if (++since_probe_ >= interval_) {
       since_probe_ = 0;
       probing_ = true;
@@ -81,8 +98,18 @@ class ThreadChoice {
 
   /// What the piece just run cost: its wall time over its size (ignored
   /// unless all_threads_next chose, i.e. more than one thread, not fixed).
+  /// The first piece is not measured: it pays for cold caches, first
+  /// allocations and the runtime's threads starting, and would make the
+  /// mode of the second look better than it is.
   void record(bool all_threads, double cost) {
     if (!chose_) return;
+    ++pieces_;
+    if (all_threads) ++pieces_on_all_;
+    if (!warm_) {
+      warm_ = true;
+      return;
+    }
+    cost = std::max(cost, 1e-15);  // a zero would win every comparison
     double& mean = cost_[all_threads ? 1 : 0];
     if (probing_) {  // the other mode's last mean is as old as the load it saw: replaced
       mean = cost;
@@ -91,18 +118,18 @@ class ThreadChoice {
     } else {
       mean = mean < 0 ? cost : 0.5 * (mean + cost);
     }
-    ++pieces_;
-    if (all_threads) ++pieces_on_all_;
   }
 
-  /// Pieces measured, and of them those run on every thread.
+  /// Pieces that chose (the unmeasured first one included), and of them
+  /// those run on every thread.
   [[nodiscard]] long pieces() const { return pieces_; }
   [[nodiscard]] long pieces_on_all_threads() const { return pieces_on_all_; }
 
  private:
   double cost_[2] = {-1.0, -1.0};  // [alone, all threads]; < 0: not yet measured
-  int since_probe_ = 0, interval_ = 16;
-  bool probing_ = false, chose_ = false;
+  int threads_ = 0;                // the team size the costs were measured with
+  int since_probe_ = 0, interval_ = 16, best_ = -1;
+  bool probing_ = false, chose_ = false, warm_ = false;
   long pieces_ = 0, pieces_on_all_ = 0;
 };
 
