@@ -21,9 +21,9 @@ vector operations on one thread and opens a parallel region per product
 region); it reports the recurrence residual, not |b - K x|; and its
 iteration count restarts from 0 after a breakdown (research/code-review.md,
 R2). Here the whole solve is one parallel region (team_linear_algebra.hpp),
-or, where that is faster (run_on_team_or_alone), no region at all, deterministic at any
-thread count, and the residual reported is the true one, computed after the
-last iteration.
+or, where that measures faster (run_on_team_or_alone), no region at all,
+deterministic at any thread count, and the residual reported is the true
+one, computed after the last iteration.
 
 GMRES (`solver.krylov = gmres`, the default) [Saad2003, Alg. 9.5] is the
 other method for a non-symmetric K. It builds an orthonormal basis V of the
@@ -92,9 +92,9 @@ class JacobiPreconditioner {
   team::Vector inv_diag_;
 };
 
-/// Below this many unknowns the solve runs on one thread: a BiCGSTAB
-/// iteration with its multigrid cycles has some 50 barriers, and at a few
-/// thousand unknowns the work between two barriers is a few microseconds.
+/// Where a solve runs: a BiCGSTAB iteration with its multigrid cycles has
+/// some 50 barriers, and at a few thousand unknowns the work between two
+/// barriers is a few microseconds.
 /// Measured at 2 threads (2 cores): with the team from 1024 unknowns the dam
 /// break (5e3 unknowns) ran in 2.84 s instead of 3.24 s on an idle machine,
 /// but in 17.8 s instead of 6.1 s with the other core busy; from 16384 on, the
@@ -114,11 +114,11 @@ inline constexpr Eigen::Index kTeamMinRows = 1024;
 /// first guess the team from kTeamSolveMinRows), and tell it what the solve
 /// cost per iteration and unknown (`iterations`: written by the solve).
 /// Alone means outside any parallel region, not in a region of one thread
-/// (`omp parallel if`): there every barrier of the kernels still ends in a futex system call
-/// (libgomp wakes the team's waiters even when there are none), 37 an
-/// iteration, 123e3 in the dam break (strace -c), about 5 % of its run;
-/// outside a region the kernels' work-sharing constructs have no barrier at
-/// all. The arithmetic is the same either way, so are the bits.
+/// (`omp parallel if`): there every barrier of the kernels still ends in a
+/// futex system call (libgomp wakes the team's waiters even when there are
+/// none), 37 an iteration, 123e3 in the dam break (strace -c), about 5 % of
+/// its run; outside a region the kernels' work-sharing constructs have no
+/// barrier at all. The arithmetic is the same either way, so are the bits.
 template <class Solve>
 inline void run_on_team_or_alone(ThreadChoice& choice, Eigen::Index n, const int& iterations,
                                  Solve&& solve) {

@@ -116,13 +116,12 @@ void Simulation::restore(SimulationState state) {
 StepReport Simulation::step() {
   // Every thread, or this one alone, as the last steps' cost per particle
   // says (isph/sph/thread_choice.hpp): the bits are the same either way.
-  const int threads = omp_get_max_threads();
-  const bool all = thread_choice_.all_threads_next(true);
-  if (!all && threads > 1) omp_set_num_threads(1);
   struct RestoreThreads {
     int n;
     ~RestoreThreads() { omp_set_num_threads(n); }
-  } restore{threads};
+  } restore{omp_get_max_threads()};
+  const bool all = thread_choice_.all_threads_next(true);
+  if (!all) omp_set_num_threads(1);
   const auto t0 = std::chrono::steady_clock::now();
   StepReport r = advance_one_step();
   thread_choice_.record(all, seconds_since(t0) / static_cast<double>(std::max<std::size_t>(1, s_.size())));

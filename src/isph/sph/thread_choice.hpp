@@ -6,7 +6,9 @@ work between two barriers. On an idle machine the second core pays for
 them; with the other core busy each barrier waits for a time slice of the
 scheduler, and the same loop takes many times as long as on one thread
 (measured on the dam break at 2 threads, a busy loop on the other core: a
-step 1.8 times the one-thread time, a PPE solve on the team 10-25 times).
+step on both threads 4-12 times the cost per particle of one alone, a PPE
+solve on the team 10-25 times, the whole run 1.49 times the one-thread
+time).
 No rule fixed in advance is right on a shared machine, whose load changes
 while a run goes on, so the suite measures: a ThreadChoice times the work it
 decides for, in both modes, and runs the next piece of work in the cheaper.
