@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(isph_unit_tests
   sph/kernel_test.cpp
   sph/neighbour_search_test.cpp
+  sph/particles_test.cpp
   sph/sph_operators_test.cpp
   sph/thread_choice_test.cpp
   boundaries/boundaries_test.cpp

@@ -91,10 +91,7 @@ void fickian_shift_lind2012(const ParticleSet& s, const NeighbourList& nl, const
 
 void simple_shift_xu2009(const ParticleSet& s, const NeighbourList& nl, const ShiftingParameters& p, Real dt,
                          std::span<Real> sx_out, std::span<Real> sy_out) {
-  Real umax = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.kind[i] == ParticleKind::Fluid) umax = std::max(umax, std::hypot(s.vx[i], s.vy[i]));
-  }
+  const Real umax = max_fluid_speed(s);
   const Real alpha = umax * dt;
   const auto n = static_cast<std::ptrdiff_t>(s.size());
 #pragma omp parallel for schedule(static)

@@ -132,9 +132,7 @@ StepReport Simulation::step() {
 StepReport Simulation::advance_one_step() {
   StepReport r;
   r.step = steps_ + 1;
-  for (std::size_t i = 0; i < s_.size(); ++i) {
-    if (s_.kind[i] == ParticleKind::Fluid) r.vmax = std::max(r.vmax, std::hypot(s_.vx[i], s_.vy[i]));
-  }
+  r.vmax = max_fluid_speed(s_);
   r.dt = projection_->time_step(ws_, r);  // Eq. (§3.6a), or the explicit limits of WCSPH
   r.courant = courant_number(r.dt, params_.dx, r.vmax);
   ws_.timings = {};

@@ -1,5 +1,7 @@
 #include "isph/sph/particles.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -84,6 +86,25 @@ void jitter_fluid_positions(ParticleSet& s, Real amplitude, std::uint64_t seed) 
     s.x[i] += amplitude * symmetric_unit(state);
     s.y[i] += amplitude * symmetric_unit(state);
   }
+}
+
+Real max_fluid_speed(const ParticleSet& s) {
+  const std::size_t n = s.size();
+  Real largest2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.kind[i] != ParticleKind::Fluid) continue;
+    largest2 = std::max(largest2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);  // NaN ignored, as std::max ignores it
+  }
+  // Squares that overflow or underflow lose the ordering: the plain loop.
+  const bool squares_hold = std::isfinite(largest2) && (largest2 == 0 || largest2 > 1e-280);
+  const Real threshold = squares_hold ? largest2 * (1.0 - 1e-9) : 0.0;
+  Real vmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.kind[i] != ParticleKind::Fluid) continue;
+    if (squares_hold && !(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] >= threshold)) continue;
+    vmax = std::max(vmax, std::hypot(s.vx[i], s.vy[i]));
+  }
+  return vmax;
 }
 
 }  // namespace isph

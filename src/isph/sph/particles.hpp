@@ -60,4 +60,10 @@ struct ParticleSet {
 /// hides the modes that a perturbed one shows.
 void jitter_fluid_positions(ParticleSet& s, Real amplitude, std::uint64_t seed);
 
+/// max over the fluid particles of std::hypot(vx, vy) [m/s], 0 with none:
+/// the bits of that loop, with std::hypot (slow: it guards against overflow)
+/// taken only where |v|^2 is within 1e-9 of the largest |v|^2. Both roundings
+/// are within a few ulp, so no other particle can hold the maximum.
+[[nodiscard]] Real max_fluid_speed(const ParticleSet& s);
+
 }  // namespace isph
