@@ -39,7 +39,7 @@ gtest_discover_tests(isph_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
                      ENVIRONMENT "GOMP_SPINCOUNT=10000" DISCOVERY_TIMEOUT 60)
 
 # The scene reader (label unit: under a second).
-add_executable(isph_scene_tests scene/scene_test.cpp scene/domain_reach_test.cpp)
+add_executable(isph_scene_tests scene/scene_test.cpp scene/domain_reach_test.cpp io/output_test.cpp)
 target_link_libraries(isph_scene_tests PRIVATE isph_scene isph_flags GTest::gtest_main)
 target_compile_definitions(isph_scene_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isph_scene_tests TEST_PREFIX "unit." PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 #include "io/output.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -60,7 +61,19 @@ namespace {
 std::string comment_line(const std::string& provenance) {
   return provenance.empty() ? "" : "# " + provenance + "\n";
 }
+
+void write_count(std::ostream& o, std::size_t v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  o.write(buf, r.ptr - buf);
+}
 }  // namespace
+
+void write_number(std::ostream& o, double v) {
+  char buf[32];  // %.9g needs at most 16: "-1.23456789e-308"
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  o.write(buf, r.ptr - buf);
+}
 
 std::string vtk_polydata(const ParticleSet& s, double time, const std::string& provenance) {
   std::ostringstream o;
@@ -84,18 +97,40 @@ void write_vtk_polydata(std::ostream& o, const ParticleSet& s, double time, cons
     << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
     << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
        "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.x[i] << ' ' << s.y[i] << " 0\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    write_number(o, s.x[i]);
+    o << ' ';
+    write_number(o, s.y[i]);
+    o << " 0\n";
+  }
   o << "</DataArray></Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << i << '\n';
+  for (std::size_t i = 0; i < n; ++i) {
+    write_count(o, i);
+    o << '\n';
+  }
   o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << i + 1 << '\n';
+  for (std::size_t i = 0; i < n; ++i) {
+    write_count(o, i + 1);
+    o << '\n';
+  }
   o << "</DataArray>\n</Verts>\n<PointData Scalars=\"pressure\" Vectors=\"velocity\">\n"
        "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.vx[i] << ' ' << s.vy[i] << " 0\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    write_number(o, s.vx[i]);
+    o << ' ';
+    write_number(o, s.vy[i]);
+    o << " 0\n";
+  }
   o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.p[i] << '\n';
+  for (std::size_t i = 0; i < n; ++i) {
+    write_number(o, s.p[i]);
+    o << '\n';
+  }
   o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) o << s.rho[i] << '\n';
+  for (std::size_t i = 0; i < n; ++i) {
+    write_number(o, s.rho[i]);
+    o << '\n';
+  }
   o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) o << static_cast<int>(s.kind[i]) << '\n';
   o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"free_surface\" format=\"ascii\">\n";
@@ -137,8 +172,11 @@ void write_particles_csv(std::ostream& o, const ParticleSet& s, double time, con
   o << std::setprecision(9) << comment_line(provenance) << "# particles at t = " << time
     << " s; kind 0 fluid, 1 wall, 2 dummy; SI units\nx,y,vx,vy,p,rho,kind,free_surface\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
-    o << s.x[i] << ',' << s.y[i] << ',' << s.vx[i] << ',' << s.vy[i] << ',' << s.p[i] << ',' << s.rho[i]
-      << ',' << static_cast<int>(s.kind[i]) << ',' << static_cast<int>(s.free_surface[i]) << '\n';
+    for (const double v : {s.x[i], s.y[i], s.vx[i], s.vy[i], s.p[i], s.rho[i]}) {
+      write_number(o, v);
+      o << ',';
+    }
+    o << static_cast<int>(s.kind[i]) << ',' << static_cast<int>(s.free_surface[i]) << '\n';
   }
   o.precision(precision);
 }

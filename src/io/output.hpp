@@ -51,6 +51,12 @@ void write_atomically(const std::filesystem::path& path, const std::string& cont
 /// large file need not be held in memory first).
 void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
+/// A number as every CSV and VTK file here writes it: the text of
+/// `out << std::setprecision(9) << v` (printf's %.9g), made by std::to_chars,
+/// which is several times faster than the stream's own formatting (that
+/// formatting was most of the cost of writing a particle file).
+void write_number(std::ostream& out, double v);
+
 /// VTK XML PolyData (ASCII) of all particles: position, velocity,
 /// pressure, density, kind (0 fluid, 1 wall, 2 dummy), free_surface.
 /// `provenance` (one line: the scene, its hash, the tool and its version)
