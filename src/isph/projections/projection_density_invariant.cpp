@@ -8,16 +8,18 @@
 namespace isph {
 
 void DensityInvariantProjection::build_source(StepWorkspace& ws, Real dt) {
-  auto& s = ws.particles();
-  const auto& p = ws.parameters();
-  ws.source().resize(s.size());
-  if (p.density_source == DensitySource::AtaieAshtianiShobeyri2008) {
-    ppe_source_density_invariant_aas2008(s, ws.neighbours(), ws.kernel(), s.vx, s.vy,
-                                         p.fluid.rho0, dt, ws.source());  // Eq. (20)
-  } else {
-    std::fill(ws.source().begin(), ws.source().end(), 0.0);
-    add_density_error_source(ws, dt, 1.0, ws.source());  // Eq. (19), surface as the condition says
-  }
+  ws.timed(&PhaseTimings::ppe_assembly, [&] {
+    auto& s = ws.particles();
+    const auto& p = ws.parameters();
+    ws.source().resize(s.size());
+    if (p.density_source == DensitySource::AtaieAshtianiShobeyri2008) {
+      ppe_source_density_invariant_aas2008(s, ws.neighbours(), ws.kernel(), s.vx, s.vy,
+                                           p.fluid.rho0, dt, ws.source());  // Eq. (20)
+    } else {
+      std::fill(ws.source().begin(), ws.source().end(), 0.0);
+      add_density_error_source(ws, dt, 1.0, ws.source());  // Eq. (19), surface as the condition says
+    }
+  });
 }
 
 namespace {

@@ -6,12 +6,14 @@
 namespace isph {
 
 void DivergenceFreeProjection::build_source(StepWorkspace& ws, Real dt) {
-  auto& s = ws.particles();
-  ws.source().resize(s.size());
-  ppe_source_velocity_divergence(s, ws.neighbours(), ws.kernel(), s.vx, s.vy, dt, ws.source());  // Eq. (25)
-  if (ws.parameters().density_correction == DensityCorrection::Relaxed) {
-    add_density_error_source(ws, dt, kRelaxedDensityGain, ws.source());  // + (2/3) Eq. (19), E-13
-  }
+  ws.timed(&PhaseTimings::ppe_assembly, [&] {
+    auto& s = ws.particles();
+    ws.source().resize(s.size());
+    ppe_source_velocity_divergence(s, ws.neighbours(), ws.kernel(), s.vx, s.vy, dt, ws.source());  // Eq. (25)
+    if (ws.parameters().density_correction == DensityCorrection::Relaxed) {
+      add_density_error_source(ws, dt, kRelaxedDensityGain, ws.source());  // + (2/3) Eq. (19), E-13
+    }
+  });
 }
 
 namespace {

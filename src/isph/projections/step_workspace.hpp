@@ -31,7 +31,12 @@ only for the free-surface flags and E_d (scheme_weakly_compressible.hpp).
 
 namespace isph {
 
-/// Wall-clock seconds spent per phase (accumulated over a step).
+/// Wall-clock seconds spent per phase (accumulated over a step): search
+/// (cells and neighbour lists), density (summation density, free-surface
+/// flags), ppe_assembly (the PPE's matrix and its right-hand side, the
+/// source), ppe_solve, update (forces, velocity and position updates,
+/// shifting, E_d). What a step does besides (the time step, counts and
+/// checks, the failure detectors) and the outputs are in none of them.
 struct PhaseTimings {
   double search = 0, density = 0, ppe_assembly = 0, ppe_solve = 0, update = 0;
   [[nodiscard]] double total() const { return search + density + ppe_assembly + ppe_solve + update; }
@@ -104,6 +109,14 @@ class StepWorkspace {
   [[nodiscard]] const BoundaryMap& boundary() const { return map_; }
 
   PhaseTimings timings;  ///< reset by the caller at the start of a step
+  /// Run `work` and add its wall-clock time to `phase` of timings (for the
+  /// projections' own passes: the PPE source counts to ppe_assembly).
+  template <class Work>
+  void timed(double PhaseTimings::*phase, Work&& work) {
+    const auto t0 = Clock::now();
+    work();
+    timings.*phase += since(t0);
+  }
   ExplicitStepArrays explicit_step;  ///< weakly compressible scheme only
 
  private:
