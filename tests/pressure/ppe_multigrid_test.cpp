@@ -206,6 +206,81 @@ TEST(Gmres, SameBitsAtOneAndTwoThreads) {
   expect_same_bits_at_one_and_two_threads(
       [](const TankPpe& t, team::Vector& x, Real tol) { return solve_amg_gmres(t, x, tol); });
 }
+// Restarted GMRES as ppe_krylov.hpp's gmres, with none of its passes fused:
+// w = K z, then each dot product of the modified Gram-Schmidt taken after
+// the subtraction before it, each by team::dot, each subtraction over the
+// whole vector. On one thread (no parallel region).
+KrylovReport unfused_gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x,
+                           const SmoothedAggregationAmg& M, Real tol, int max_iterations, std::size_t m) {
+  const Eigen::Index n = K.rows();
+  std::vector<team::Vector> v(m + 1, team::Vector(n));
+  team::Vector w(n), z(n);
+  team::DotScratch scratch;
+  scratch.reserve(n);
+  int turn = 0;
+  GmresLeastSquares ls(m);  // the dense algebra is gmres's own: only the passes differ
+  const Real bn2 = team::dot(scratch, turn, b, b);
+  const Real target = tol * std::sqrt(bn2);
+  int k = 0;
+  team::residual(K, x, b, v[0]);
+  Real beta = std::sqrt(team::dot(scratch, turn, v[0], v[0]));
+  while (beta > target && k < max_iterations && bn2 > 0) {
+    v[0] *= 1.0 / beta;
+    ls.start(beta);
+    std::size_t j = 0;
+    for (; j < m && k < max_iterations; ++j) {
+      ++k;
+      M.apply(v[j], z);
+      team::multiply(K, z, w);
+      for (std::size_t i = 0; i <= j; ++i) {
+        ls.h(i, j) = team::dot(scratch, turn, w, v[i]);
+        w -= ls.h(i, j) * v[i];
+      }
+      const Real hn = std::sqrt(team::dot(scratch, turn, w, w));
+      ls.h(j + 1, j) = hn;
+      if (hn > 0) v[j + 1] = (1.0 / hn) * w;
+      if (ls.rotate(j) <= target || hn == 0) {
+        ++j;
+        break;
+      }
+    }
+    ls.solve(j);
+    if (j > 0) {
+      w = ls.y[0] * v[0];
+      for (std::size_t c = 1; c < j; ++c) w += ls.y[c] * v[c];
+      M.apply(w, z);
+      x += z;
+    }
+    team::residual(K, x, b, v[0]);
+    beta = std::sqrt(team::dot(scratch, turn, v[0], v[0]));
+  }
+  return krylov_report(k, bn2, beta * beta, tol);
+}
+
+// Property: gmres's fused passes (w = K z with its product against the
+// first basis vector; each Gram-Schmidt subtraction with the product that
+// follows it) give the bits of the unfused GMRES above, as its comment
+// claims: the same iterations, residual and solution bit for bit on the
+// tank's PPE, with the full basis and with restarts every 3 iterations.
+// Bit for bit because the claim is about bits: a fused pass that rounded
+// differently would still converge, and only this comparison would see it.
+TEST(Gmres, FusedArnoldiHasTheBitsOfTheUnfusedOne) {
+  const TankPpe t(0.0035);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  for (const int restart : {20, 3}) {
+    team::Vector fused = team::Vector::Zero(t.K.rows()), reference = fused;
+    GmresWorkspace work;
+    const KrylovReport a = gmres(t.K, t.b, fused, amg, 1e-8, 500, restart, work);
+    const KrylovReport r = unfused_gmres(t.K, t.b, reference, amg, 1e-8, 500, static_cast<std::size_t>(restart));
+    ASSERT_TRUE(a.converged) << "restart " << restart;
+    EXPECT_EQ(a.iterations, r.iterations) << "restart " << restart;
+    EXPECT_EQ(a.residual, r.residual) << "restart " << restart;
+    EXPECT_TRUE(fused == reference) << "restart " << restart << ": largest difference "
+                                    << (fused - reference).cwiseAbs().maxCoeff();
+  }
+}
+
 // Below kTeamSolveMinRows a solver's first two solves run alone and its
 // third on the team (the choice's probe, isph/sph/thread_choice.hpp): the
 // tank of dx = 3.5 mm (2.3e3 unknowns, between kTeamMinRows and

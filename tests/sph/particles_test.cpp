@@ -49,15 +49,34 @@ TEST(ParticleSet, MaxFluidSpeedHasTheBitsOfTheHypotLoop) {
   };
   for (std::uint64_t seed = 1; seed <= 20; ++seed) same_bits(moving_set(seed, 500), "random");
 
+  // Every fluid particle at 2.5 m/s in its own direction: the squares and
+  // the hypots differ in their last bits and order the particles unlike.
   ParticleSet ties = moving_set(3, 400);
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<Real> angle(0.0, 6.283185307179586);
-  for (std::size_t i = 0; i < ties.size(); i += 2) {
-    const Real a = angle(rng), speed = std::nextafter(2.5, 3.0 + static_cast<Real>(i % 3));
-    ties.vx[i] = speed * std::cos(a);
-    ties.vy[i] = speed * std::sin(a);
+  for (std::size_t i = 0; i < ties.size(); ++i) {
+    const Real a = angle(rng);
+    ties.vx[i] = 2.5 * std::cos(a);
+    ties.vy[i] = 2.5 * std::sin(a);
   }
   same_bits(ties, "near-ties");
+  // A pair ordered one way by the squares and the other by std::hypot (found
+  // by search: about one pair in 200 at this speed): a maximum taken of the
+  // squares alone would return the slower particle's hypot.
+  ParticleSet pair = moving_set(10, 2);
+  pair.kind = {ParticleKind::Fluid, ParticleKind::Fluid};
+  bool found = false;
+  for (int k = 0; k < 100000 && !found; ++k) {
+    const Real a = angle(rng), b = angle(rng);
+    pair.vx = {2.5 * std::cos(a), 2.5 * std::cos(b)};
+    pair.vy = {2.5 * std::sin(a), 2.5 * std::sin(b)};
+    const Real s0 = pair.vx[0] * pair.vx[0] + pair.vy[0] * pair.vy[0];
+    const Real s1 = pair.vx[1] * pair.vx[1] + pair.vy[1] * pair.vy[1];
+    const Real h0 = std::hypot(pair.vx[0], pair.vy[0]), h1 = std::hypot(pair.vx[1], pair.vy[1]);
+    found = (s0 < s1 && h0 > h1) || (s0 > s1 && h0 < h1);
+  }
+  ASSERT_TRUE(found) << "no pair ordered unlike by the squares and by hypot";
+  same_bits(pair, "a pair the squares order unlike hypot");
 
   ParticleSet walls = moving_set(4, 100);
   walls.vx[5] = 50.0;  // particle 5 is a wall particle

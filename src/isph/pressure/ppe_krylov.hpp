@@ -229,6 +229,49 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
   return krylov_report(iterations, b_norm2, r_norm2, tol);
 }
 
+/// The small least-squares problem of restarted GMRES [Saad2003, Sec. 6.5.3],
+/// which every thread of a team repeats: the Hessenberg matrix H, (m + 1) x m,
+/// reduced to upper triangular by Givens rotations as its columns come, and
+/// the rotated right-hand side g, whose last entry is the residual norm.
+struct GmresLeastSquares {
+  std::size_t m;
+  std::vector<Real> H, g, cs, sn, y;
+  explicit GmresLeastSquares(std::size_t basis)
+      : m(basis), H((basis + 1) * basis, 0.0), g(basis + 1, 0.0), cs(basis, 0.0), sn(basis, 0.0), y(basis, 0.0) {}
+  Real& h(std::size_t i, std::size_t j) { return H[i * m + j]; }
+  /// A new cycle from a residual of norm beta: g = beta e1.
+  void start(Real beta) {
+    std::fill(g.begin(), g.end(), 0.0);
+    g[0] = beta;
+  }
+  /// Column j (filled by the Arnoldi step): the earlier rotations applied,
+  /// then the one that zeroes h(j + 1, j). Returns |g[j + 1]|, the residual
+  /// norm after j + 1 iterations of the cycle.
+  Real rotate(std::size_t j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      const Real t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
+      h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
+      h(i, j) = t;
+    }
+    const Real d = std::hypot(h(j, j), h(j + 1, j));
+    cs[j] = d > 0 ? h(j, j) / d : 1.0;
+    sn[j] = d > 0 ? h(j + 1, j) / d : 0.0;
+    h(j, j) = d;
+    h(j + 1, j) = 0;
+    g[j + 1] = -sn[j] * g[j];
+    g[j] *= cs[j];
+    return std::abs(g[j + 1]);
+  }
+  /// y = H^{-1} g over the first j columns (back substitution).
+  void solve(std::size_t j) {
+    for (std::size_t r = j; r-- > 0;) {
+      Real t = g[r];
+      for (std::size_t c = r + 1; c < j; ++c) t -= h(r, c) * y[c];
+      y[r] = h(r, r) != 0 ? t / h(r, r) : 0.0;
+    }
+  }
+};
+
 /// The work vectors of gmres: the Krylov basis V (restart + 1 vectors), the
 /// Arnoldi vector w and one preconditioned direction z, kept between solves.
 struct GmresWorkspace {
@@ -263,8 +306,8 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
   int iterations = 0;
   run_on_team_or_alone(work.chooser, n, iterations, [&] {
     int turn = 0;
-    std::vector<Real> H((m + 1) * m, 0.0), g(m + 1, 0.0), cs(m, 0.0), sn(m, 0.0), y(m, 0.0);
-    auto h = [&](std::size_t i, std::size_t j) -> Real& { return H[i * m + j]; };
+    GmresLeastSquares ls(m);
+    auto h = [&ls](std::size_t i, std::size_t j) -> Real& { return ls.h(i, j); };
     const Real bn2 = team::dot(scratch, turn, b, b);
     const Real target = tol * std::sqrt(bn2);
     int k = 0;
@@ -274,8 +317,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
     while (beta > target && k < max_iterations && bn2 > 0) {
       const Real inv_beta = 1.0 / beta;
       team::for_blocks(n, [&](Eigen::Index i, Eigen::Index len) { v0.segment(i, len) *= inv_beta; });
-      std::fill(g.begin(), g.end(), 0.0);
-      g[0] = beta;
+      ls.start(beta);
       std::size_t j = 0;
       // book: gmres_arnoldi
       for (; j < m && k < max_iterations; ++j) {
@@ -308,31 +350,16 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
             work.v[j + 1].segment(a, len) = inv * work.w.segment(a, len);
           });
         }
-        for (std::size_t i = 0; i < j; ++i) {  // the earlier rotations on column j
-          const Real t = cs[i] * h(i, j) + sn[i] * h(i + 1, j);
-          h(i + 1, j) = -sn[i] * h(i, j) + cs[i] * h(i + 1, j);
-          h(i, j) = t;
-        }
-        const Real d = std::hypot(h(j, j), h(j + 1, j));
-        cs[j] = d > 0 ? h(j, j) / d : 1.0;
-        sn[j] = d > 0 ? h(j + 1, j) / d : 0.0;
-        h(j, j) = d;
-        h(j + 1, j) = 0;
-        g[j + 1] = -sn[j] * g[j];
-        g[j] *= cs[j];
-        if (std::abs(g[j + 1]) <= target || hn == 0) {
+        if (ls.rotate(j) <= target || hn == 0) {
           ++j;
           break;
         }
       }
       // book: end gmres_arnoldi
       // y = H^{-1} g (upper triangular, j x j), x += M^{-1} (V y)
-      for (std::size_t r = j; r-- > 0;) {
-        Real t = g[r];
-        for (std::size_t c = r + 1; c < j; ++c) t -= h(r, c) * y[c];
-        y[r] = h(r, r) != 0 ? t / h(r, r) : 0.0;
-      }
+      ls.solve(j);
       if (j > 0) {
+        const std::vector<Real>& y = ls.y;
         team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
           work.w.segment(a, len) = y[0] * work.v[0].segment(a, len);
           for (std::size_t c = 1; c < j; ++c) work.w.segment(a, len) += y[c] * work.v[c].segment(a, len);
