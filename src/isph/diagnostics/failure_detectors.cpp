@@ -51,7 +51,11 @@ std::size_t count_interior_surface_flags(const ParticleSet& s, Real dx) {
   cells.build(s.x, s.y);
   const auto nx = static_cast<long>(cells.cells_x()), ny = static_cast<long>(cells.cells_y());
   std::size_t deep = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
+  const auto n_all = static_cast<std::ptrdiff_t>(s.size());
+  // A count: the same at any thread count.
+#pragma omp parallel for schedule(static) reduction(+ : deep)
+  for (std::ptrdiff_t ii = 0; ii < n_all; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     if (s.kind[i] != ParticleKind::Fluid || !s.free_surface[i]) continue;
     const auto c = static_cast<long>(cells.cell_of(i));
     const long cx = c % nx, cy = c / nx;
@@ -76,7 +80,11 @@ std::size_t count_interior_surface_flags(const ParticleSet& s, Real dx) {
 DetectorReadings FailureDetectors::read(const ParticleSet& s, const NeighbourList& nl, Real support, Real t) const {
   DetectorReadings r;
   Real vmax2 = 0, closest2 = support * support;
-  for (std::size_t i = 0; i < s.size(); ++i) {
+  const auto count = static_cast<std::ptrdiff_t>(s.size());
+  // A largest and a smallest value: exact, so the same at any thread count.
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(min : closest2)
+  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     if (s.kind[i] != ParticleKind::Fluid) continue;
     vmax2 = std::max(vmax2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
     for (const Index j : nl.of(i)) {
