@@ -4,12 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <numbers>
 #include <random>
-#include <vector>
 
 namespace isph {
 namespace {
@@ -147,46 +144,6 @@ TEST(CubicSplineKernel, GradientPointsFromITowardsJEq7) {
   const Vec2 g0 = kernel.gradW(0.0, 0.0, 0.0);
   EXPECT_EQ(g0.x, 0.0);
   EXPECT_EQ(g0.y, 0.0);
-}
-
-// Property: the masked evaluation of Eq. (8) (both pieces, one chosen
-// without a branch) has the bits of the branching form it replaced, written
-// out here: at random radii over [0, 2.5h], at the joins q = 1 and q = 2 and
-// just either side of them, and at r = 0. Bit for bit, because the runs'
-// state checksums were kept across the change.
-TEST(CubicSplineKernel, MaskedPiecesHaveTheBitsOfTheBranchingFormEq8) {
-  const Real h = 0.0042;
-  const CubicSplineKernel2D kernel(h);
-  const Real inv_h = 1.0 / h, sigma = 10.0 / (7.0 * std::numbers::pi * h * h);
-  auto branching_W = [&](Real r) {
-    const Real q = r * inv_h;
-    if (q < 1.0) return sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    if (q < 2.0) {
-      const Real t = 2.0 - q;
-      return 0.25 * sigma * t * t * t;
-    }
-    return 0.0;
-  };
-  auto branching_dWdr = [&](Real r) {
-    const Real q = r * inv_h;
-    if (q < 1.0) return sigma * inv_h * (-3.0 * q + 2.25 * q * q);
-    if (q < 2.0) {
-      const Real t = 2.0 - q;
-      return -0.75 * sigma * inv_h * t * t;
-    }
-    return 0.0;
-  };
-  std::vector<Real> radii{0.0, h, 2.0 * h, std::nextafter(h, 0.0), std::nextafter(h, 1.0),
-                          std::nextafter(2.0 * h, 0.0), std::nextafter(2.0 * h, 1.0), 3.0 * h};
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<Real> u(0.0, 2.5 * h);
-  for (int k = 0; k < 20000; ++k) radii.push_back(u(rng));
-  for (const Real r : radii) {
-    // +0 and -0 compare equal; the bits tell them apart.
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(kernel.W(r)), std::bit_cast<std::uint64_t>(branching_W(r))) << "r = " << r;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(kernel.dWdr(r)), std::bit_cast<std::uint64_t>(branching_dWdr(r)))
-        << "r = " << r;
-  }
 }
 
 }  // namespace

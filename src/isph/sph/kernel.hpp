@@ -41,10 +41,6 @@ loops, about 20 times per particle per operator.
 
 #include "isph/sph/types.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace isph {
 
 class CubicSplineKernel2D {
@@ -62,19 +58,23 @@ class CubicSplineKernel2D {
   /// Eq. (8): W(r) for r >= 0.
   [[nodiscard]] Real W(Real r) const {
     const Real q = r * inv_h_;
-    const Real inner = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const Real t = 2.0 - q;
-    const Real outer = 0.25 * sigma_ * t * t * t;
-    return piece_of(q, inner, outer);
+    if (q < 1.0) return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q < 2.0) {
+      const Real t = 2.0 - q;
+      return 0.25 * sigma_ * t * t * t;
+    }
+    return 0.0;
   }
 
   /// dW/dr of Eq. (8), the radial derivative used by Eq. (7).
   [[nodiscard]] Real dWdr(Real r) const {
     const Real q = r * inv_h_;
-    const Real inner = sigma_ * inv_h_ * (-3.0 * q + 2.25 * q * q);
-    const Real t = 2.0 - q;
-    const Real outer = -0.75 * sigma_ * inv_h_ * t * t;
-    return piece_of(q, inner, outer);
+    if (q < 1.0) return sigma_ * inv_h_ * (-3.0 * q + 2.25 * q * q);
+    if (q < 2.0) {
+      const Real t = 2.0 - q;
+      return -0.75 * sigma_ * inv_h_ * t * t;
+    }
+    return 0.0;
   }
   // book: end kernel_eq8
 
@@ -92,27 +92,6 @@ class CubicSplineKernel2D {
   [[nodiscard]] Real dWdr_over_r(Real r) const { return r > 0.0 ? dWdr(r) / r : 0.0; }
 
  private:
-  // The two pieces of Eq. (8) are both evaluated and one is chosen by a
-  // mask, not a branch: which piece a neighbour falls in is close to random,
-  // and a mispredicted branch per pair costs more than the other piece. The
-  // chosen piece is the branching form's own expression, and the mask gives
-  // +0 beyond the support (and for a NaN radius, as the branches did), so
-  // the bits are those of the branching form (tests/sph/kernel_test.cpp).
-  // GCC turns plain ternaries here back into branches, hence the SSE2
-  // instructions, which every x86-64 has.
-  static Real piece_of(Real q, Real inner, Real outer) {
-#if defined(__SSE2__)
-    const __m128d vq = _mm_set_sd(q);
-    const __m128d in_inner = _mm_cmplt_sd(vq, _mm_set_sd(1.0));
-    const __m128d in_support = _mm_cmplt_sd(vq, _mm_set_sd(2.0));
-    const __m128d chosen = _mm_or_pd(_mm_and_pd(in_inner, _mm_set_sd(inner)),
-                                     _mm_andnot_pd(in_inner, _mm_and_pd(in_support, _mm_set_sd(outer))));
-    return _mm_cvtsd_f64(chosen);
-#else
-    return q < 1.0 ? inner : (q < 2.0 ? outer : 0.0);
-#endif
-  }
-
   Real h_;
   Real inv_h_;
   Real sigma_;  // 10 / (7 pi h^2), the 2-D normalisation of Eq. (8)
