@@ -67,6 +67,22 @@ void write_count(std::ostream& o, std::size_t v) {
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   o.write(buf, r.ptr - buf);
 }
+
+// One line per particle: "v\n" (a scalar) or "x y 0\n" (a 2-D vector as VTK's 3-D).
+void write_scalar_lines(std::ostream& o, const std::vector<Real>& v) {
+  for (const Real a : v) {
+    write_number(o, a);
+    o << '\n';
+  }
+}
+void write_vector_lines(std::ostream& o, const std::vector<Real>& x, const std::vector<Real>& y) {
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    write_number(o, x[i]);
+    o << ' ';
+    write_number(o, y[i]);
+    o << " 0\n";
+  }
+}
 }  // namespace
 
 void write_number(std::ostream& o, double v) {
@@ -97,12 +113,7 @@ void write_vtk_polydata(std::ostream& o, const ParticleSet& s, double time, cons
     << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
     << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
        "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    write_number(o, s.x[i]);
-    o << ' ';
-    write_number(o, s.y[i]);
-    o << " 0\n";
-  }
+  write_vector_lines(o, s.x, s.y);
   o << "</DataArray></Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) {
     write_count(o, i);
@@ -115,22 +126,11 @@ void write_vtk_polydata(std::ostream& o, const ParticleSet& s, double time, cons
   }
   o << "</DataArray>\n</Verts>\n<PointData Scalars=\"pressure\" Vectors=\"velocity\">\n"
        "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    write_number(o, s.vx[i]);
-    o << ' ';
-    write_number(o, s.vy[i]);
-    o << " 0\n";
-  }
+  write_vector_lines(o, s.vx, s.vy);
   o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    write_number(o, s.p[i]);
-    o << '\n';
-  }
+  write_scalar_lines(o, s.p);
   o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) {
-    write_number(o, s.rho[i]);
-    o << '\n';
-  }
+  write_scalar_lines(o, s.rho);
   o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) o << static_cast<int>(s.kind[i]) << '\n';
   o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"free_surface\" format=\"ascii\">\n";

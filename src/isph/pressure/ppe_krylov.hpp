@@ -307,7 +307,6 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
   run_on_team_or_alone(work.chooser, n, iterations, [&] {
     int turn = 0;
     GmresLeastSquares ls(m);
-    auto h = [&ls](std::size_t i, std::size_t j) -> Real& { return ls.h(i, j); };
     const Real bn2 = team::dot(scratch, turn, b, b);
     const Real target = tol * std::sqrt(bn2);
     int k = 0;
@@ -332,7 +331,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
         // of team::dot).
         Real hij = team::multiply_and_dot(scratch, turn, K, work.z, work.w, work.v[0]);
         for (std::size_t i = 0; i <= j; ++i) {
-          h(i, j) = hij;
+          ls.h(i, j) = hij;
           const team::Vector& vi = work.v[i];
           const team::Vector& next = i < j ? work.v[i + 1] : work.w;
           const Real coefficient = hij;
@@ -343,7 +342,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
           });
         }
         const Real hn = std::sqrt(hij);  // the last pass's product: w . w
-        h(j + 1, j) = hn;
+        ls.h(j + 1, j) = hn;
         if (hn > 0) {
           const Real inv = 1.0 / hn;
           team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {

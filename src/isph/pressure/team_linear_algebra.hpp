@@ -32,19 +32,23 @@ using Vector = Eigen::VectorXd;
 
 inline constexpr Eigen::Index kDotBlock = 1024;
 
-/// For every row i (rows shared among the team): write(i, (A x)_i).
-template <class Write>
-inline void for_each_row_product(const Matrix& A, const Vector& x, Write&& write) {
+/// (A x)_i, the row's entries summed in their order: every product of the
+/// team's kernels sums a row this way, so that fused passes keep the bits.
+inline Real row_product(const Matrix& A, const Vector& x, int i) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const Real* value = A.valuePtr();
+  Real s = 0;
+  for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
+  return s;
+}
+
+/// For every row i (rows shared among the team): write(i, (A x)_i).
+template <class Write>
+inline void for_each_row_product(const Matrix& A, const Vector& x, Write&& write) {
   const auto n = static_cast<int>(A.rows());
 #pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    Real s = 0;
-    for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
-    write(i, s);
-  }
+  for (int i = 0; i < n; ++i) write(i, row_product(A, x, i));
 }
 
 /// y = A x. x and y must differ.
@@ -224,15 +228,8 @@ inline Real dot(DotScratch& scratch, int& turn, const Vector& a, const Vector& b
 /// one after the other. x and y must differ.
 inline Real multiply_and_dot(DotScratch& scratch, int& turn, const Matrix& A, const Vector& x, Vector& y,
                              const Vector& c) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const Real* value = A.valuePtr();
   return scratch.reduce(A.rows(), turn, [&](Eigen::Index first, Eigen::Index last) {
-    for (auto i = static_cast<int>(first); i < static_cast<int>(last); ++i) {
-      Real s = 0;
-      for (int k = outer[i]; k < outer[i + 1]; ++k) s += value[k] * x[inner[k]];
-      y[i] = s;
-    }
+    for (auto i = static_cast<int>(first); i < static_cast<int>(last); ++i) y[i] = row_product(A, x, i);
     return y.segment(first, last - first).dot(c.segment(first, last - first));
   });
 }
