@@ -7,6 +7,7 @@ add_executable(isph_unit_tests
   sph/particles_test.cpp
   sph/sph_operators_test.cpp
   sph/thread_choice_test.cpp
+  sph/team_barrier_test.cpp
   boundaries/boundaries_test.cpp
   boundaries/free_surface_test.cpp
   boundaries/free_surface_pressure_test.cpp

@@ -129,8 +129,12 @@ inline void run_on_team_or_alone(ThreadChoice& choice, Eigen::Index n, const int
   const bool team = choice.all_threads_next(n >= kTeamSolveMinRows);
   const auto t0 = std::chrono::steady_clock::now();
   if (team) {
+    SpinBarrier barrier;  // the team's kernels wait on it, not on OpenMP's (team_barrier.hpp)
 #pragma omp parallel
-    solve();
+    {
+      const UseTeamBarrier use(barrier);
+      solve();
+    }
   } else {
     solve();
   }

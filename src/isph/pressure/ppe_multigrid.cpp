@@ -449,8 +449,9 @@ void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) co
   const Matrix& A = op(l);
   const auto n = static_cast<long>(A.rows());
   if (l + 1 == levels_.size()) {
-#pragma omp single
+#pragma omp single nowait
     x = coarse_lu_.solve(b);
+    isph::barrier();
     return;
   }
   const Real w = params_.jacobi_weight;

@@ -7,7 +7,9 @@ products) and runs its vector operations on one thread, so the second core
 sat idle and every region paid a fork and a join. The kernels here are
 *orphaned* work-sharing loops: every thread of the enclosing team calls them,
 and each does its share of the rows. Called outside a parallel region they
-run on one thread, unchanged.
+run on one thread, unchanged. Their work-sharing loops do not end in
+OpenMP's barrier but in the team's (isph::barrier, sph/team_barrier.hpp),
+which makes no system call while no thread sleeps.
 
 Determinism: a dot product is summed over fixed blocks of 1024 entries, each
 block on one thread, and the block sums are added in block order by every
@@ -23,6 +25,7 @@ row by row, hence exact per row already).
 #include <algorithm>
 #include <vector>
 
+#include "isph/sph/team_barrier.hpp"
 #include "isph/sph/types.hpp"
 
 namespace isph::team {
@@ -47,8 +50,9 @@ inline Real row_product(const Matrix& A, const Vector& x, int i) {
 template <class Write>
 inline void for_each_row_product(const Matrix& A, const Vector& x, Write&& write) {
   const auto n = static_cast<int>(A.rows());
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int i = 0; i < n; ++i) write(i, row_product(A, x, i));
+  isph::barrier();
 }
 
 /// y = A x. x and y must differ.
@@ -64,12 +68,13 @@ inline void residual(const Matrix& A, const Vector& x, const Vector& b, Vector& 
   const int* inner = A.innerIndexPtr();
   const Real* value = A.valuePtr();
   const auto n = static_cast<int>(A.rows());
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int i = 0; i < n; ++i) {
     Real s = b[i];
     for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
     r[i] = s;
   }
+  isph::barrier();
 }
 
 /// y += A x.
@@ -146,13 +151,15 @@ inline void multiply_transpose(const Matrix& A, const TransposePlan& plan, const
     return;
   }
   if (plan.threads != threads) {
-#pragma omp single
+#pragma omp single nowait
     serial();
+    isph::barrier();
     return;
   }
   const auto m = static_cast<int>(A.cols());
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (int c = 0; c < m; ++c) y[c] = 0;
+  isph::barrier();
   const int t = omp_get_thread_num();
   const char* shared = plan.shared.data();
   for (int i = team_row_begin(n, t, threads); i < team_row_begin(n, t + 1, threads); ++i) {
@@ -160,11 +167,12 @@ inline void multiply_transpose(const Matrix& A, const TransposePlan& plan, const
       if (!shared[inner[k]]) y[inner[k]] += value[k] * x[i];
     }
   }
-#pragma omp single
+#pragma omp single nowait
   for (std::size_t d = 0; d < plan.deferred.size(); ++d) {
     const int k = plan.deferred[d];
     y[inner[k]] += value[k] * x[plan.deferred_row[d]];
   }
+  isph::barrier();
 }
 
 /// f(first, length) over the blocks of [0, n), shared among the team: the
@@ -172,11 +180,12 @@ inline void multiply_transpose(const Matrix& A, const TransposePlan& plan, const
 template <class Body>
 inline void for_blocks(Eigen::Index n, Body&& f) {
   const auto blocks = static_cast<long>((n + kDotBlock - 1) / kDotBlock);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (long k = 0; k < blocks; ++k) {
     const Eigen::Index first = k * kDotBlock;
     f(first, std::min(n, first + kDotBlock) - first);
   }
+  isph::barrier();
 }
 
 /// Block sums of a dot product, shared by the team. Two buffers, used in
@@ -199,13 +208,14 @@ class DotScratch {
     std::vector<Real>& s = sums_[static_cast<std::size_t>(turn)];
     turn ^= 1;
     const auto blocks = static_cast<long>((n + kDotBlock - 1) / kDotBlock);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (long k = 0; k < blocks; ++k) {
       const Eigen::Index first = k * kDotBlock;
       const Eigen::Index last = std::min(n, first + kDotBlock);
       s[static_cast<std::size_t>(k)] = block(first, last);
     }
-    Real total = 0;  // the implicit barrier above: every block is summed
+    isph::barrier();
+    Real total = 0;  // after the barrier: every block is summed
     for (long k = 0; k < blocks; ++k) total += s[static_cast<std::size_t>(k)];
     return total;
   }
