@@ -8,6 +8,7 @@ add_executable(isph_unit_tests
   sph/sph_operators_test.cpp
   sph/thread_choice_test.cpp
   sph/team_barrier_test.cpp
+  sph/balanced_rows_test.cpp
   boundaries/boundaries_test.cpp
   boundaries/free_surface_test.cpp
   boundaries/free_surface_pressure_test.cpp

@@ -1,13 +1,14 @@
 #include "isph/boundaries/boundaries.hpp"
 
-#include "isph/sph/sph_operators.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "isph/sph/balanced_rows.hpp"
+#include "isph/sph/sph_operators.hpp"
 
 namespace isph {
 
@@ -163,11 +164,8 @@ Real capped_repulsion(const WallRepulsion& rep, Real r0, Real r, Real dt) {
 void add_wall_repulsion(const ParticleSet& s, const NeighbourList& nl, const WallRepulsion& rep,
                         Real dx, Real dt, std::span<Real> ax, std::span<Real> ay) {
   const Real r0 = rep.r0_over_dx * dx;
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    if (s.kind[i] != ParticleKind::Fluid) continue;
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
+    if (s.kind[i] != ParticleKind::Fluid) return;
     for (const Index j : nl.of(i)) {
       if (s.kind[j] != ParticleKind::Wall) continue;
       const Real dx_ij = s.x[i] - s.x[j], dy_ij = s.y[i] - s.y[j];
@@ -178,7 +176,7 @@ void add_wall_repulsion(const ParticleSet& s, const NeighbourList& nl, const Wal
       ax[i] += a * dx_ij / r;
       ay[i] += a * dy_ij / r;
     }
-  }
+  });
 }
 
 void add_wall_line_repulsion(const ParticleSet& s, const BoundaryMap& map, const WallRepulsion& rep, Real dx,

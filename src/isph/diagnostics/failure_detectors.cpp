@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "isph/sph/balanced_rows.hpp"
+
 namespace isph {
 
 std::string DetectorReadings::tripped_names() const {
@@ -80,17 +82,19 @@ std::size_t count_interior_surface_flags(const ParticleSet& s, Real dx) {
 DetectorReadings FailureDetectors::read(const ParticleSet& s, const NeighbourList& nl, Real support, Real t) const {
   DetectorReadings r;
   Real vmax2 = 0, closest2 = support * support;
-  const auto count = static_cast<std::ptrdiff_t>(s.size());
-  // A largest and a smallest value: exact, so the same at any thread count.
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(min : closest2)
-  for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    if (s.kind[i] != ParticleKind::Fluid) continue;
-    vmax2 = std::max(vmax2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
-    for (const Index j : nl.of(i)) {
-      if (s.kind[j] != ParticleKind::Fluid) continue;
-      const Real ex = s.x[i] - s.x[j], ey = s.y[i] - s.y[j];
-      closest2 = std::min(closest2, ex * ex + ey * ey);
+  // A largest and a smallest value: exact, so the same at any thread count
+  // (the particles shared by their pairs, balanced_rows.hpp).
+#pragma omp parallel reduction(max : vmax2) reduction(min : closest2)
+  {
+    const auto [begin, end] = balanced_rows(nl, s.size());
+    for (std::size_t i = begin; i < end; ++i) {
+      if (s.kind[i] != ParticleKind::Fluid) continue;
+      vmax2 = std::max(vmax2, s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+      for (const Index j : nl.of(i)) {
+        if (s.kind[j] != ParticleKind::Fluid) continue;
+        const Real ex = s.x[i] - s.x[j], ey = s.y[i] - s.y[j];
+        closest2 = std::min(closest2, ex * ex + ey * ey);
+      }
     }
   }
   r.speed_ratio = u_ > 0 ? std::sqrt(vmax2) / u_ : 0.0;

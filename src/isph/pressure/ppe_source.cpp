@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "isph/sph/balanced_rows.hpp"
 #include "isph/sph/sph_operators.hpp"
 
 namespace isph {
@@ -23,10 +24,7 @@ void ppe_source_density_invariant_aas2008(const ParticleSet& s, const NeighbourL
   // Written out as its own sum, not as a rescaled Eq. (25), so that the
   // equivalence test compares two independent evaluations.
   const Real factor = 1.0 / (rho0 * dt);
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real sum = 0;
     for (const Index j : nl.of(i)) {
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
@@ -34,7 +32,7 @@ void ppe_source_density_invariant_aas2008(const ParticleSet& s, const NeighbourL
       sum += s.m[j] * F * ((vx[j] - vx[i]) * dx + (vy[j] - vy[i]) * dy);  // m_j V*_ji . grad_i W_ij
     }
     b[i] = factor * sum;  // Eq. (20), (26), sign of errata E-01
-  }
+  });
 }
 // book: end density_invariant
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "isph/sph/balanced_rows.hpp"
+
 namespace isph {
 
 namespace {
@@ -9,10 +11,7 @@ template <class Form>
 void apply(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel, Real eta,
            std::span<const Real> p, std::span<Real> out) {
   const Real eta2 = eta * eta;
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real sum = 0;
     for (const Index j : nl.of(i)) {
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
@@ -21,7 +20,7 @@ void apply(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKerne
       sum += Form::coefficient(s.m[j], s.rho[i], s.rho[j], g) * (p[i] - p[j]);
     }
     out[i] = sum;
-  }
+  });
 }
 }  // namespace
 

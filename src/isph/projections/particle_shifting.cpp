@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "isph/sph/balanced_rows.hpp"
+
 namespace isph {
 
 namespace {
@@ -26,26 +28,20 @@ Real distance_to_solids(const BoundaryMap& map, Real x, Real y) {
 
 void concentration(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
                    std::span<Real> c_out) {
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real c = volume(s, static_cast<Index>(i)) * kernel.W(0.0);  // j = i
     for (const Index j : nl.of(i)) {
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
       c += volume(s, j) * kernel.W(std::sqrt(dx * dx + dy * dy));  // C_i = sum_j V_j W_ij
     }
     c_out[i] = c;
-  }
+  });
 }
 
 void concentration_gradient(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
                             Real tensile_R, Real dx, std::span<Real> gx_out, std::span<Real> gy_out) {
   const Real w_dx = kernel.W(dx);  // W at the initial spacing, the scale of the tensile term
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real gx = 0, gy = 0;
     for (const Index j : nl.of(i)) {
       const Real rx = s.x[i] - s.x[j], ry = s.y[i] - s.y[j];
@@ -57,7 +53,7 @@ void concentration_gradient(const ParticleSet& s, const NeighbourList& nl, const
     }
     gx_out[i] = gx;
     gy_out[i] = gy;
-  }
+  });
 }
 
 void fickian_shift_lind2012(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
@@ -93,12 +89,9 @@ void simple_shift_xu2009(const ParticleSet& s, const NeighbourList& nl, const Sh
                          std::span<Real> sx_out, std::span<Real> sy_out) {
   const Real umax = max_fluid_speed(s);
   const Real alpha = umax * dt;
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     sx_out[i] = sy_out[i] = 0.0;
-    if (s.kind[i] != ParticleKind::Fluid || s.free_surface[i]) continue;
+    if (s.kind[i] != ParticleKind::Fluid || s.free_surface[i]) return;
     Real sum_r = 0, rx_sum = 0, ry_sum = 0;
     std::size_t count = 0;
     for (const Index j : nl.of(i)) {
@@ -111,12 +104,12 @@ void simple_shift_xu2009(const ParticleSet& s, const NeighbourList& nl, const Sh
       rx_sum += rx * inv_r3;  // n_ij / r_ij^2
       ry_sum += ry * inv_r3;
     }
-    if (count == 0) continue;
+    if (count == 0) return;
     const Real rbar = sum_r / static_cast<Real>(count);
     const Real c = p.xu_C * alpha * rbar * rbar;  // (S4): C alpha rbar^2 sum_j n_ij / r_ij^2
     sx_out[i] = c * rx_sum;
     sy_out[i] = c * ry_sum;
-  }
+  });
 }
 
 ShiftSummary apply_shift(ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
@@ -146,11 +139,8 @@ ShiftSummary apply_shift(ParticleSet& s, const NeighbourList& nl, const CubicSpl
   }
   if (p.correct_velocity) {  // [Xu2009, Eq. (34)]: v_i += (grad v)_i . dr_s, from the unshifted positions
     std::vector<Real> dvx(n, 0.0), dvy(n, 0.0);
-    const auto nn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < nn; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      if (sx[i] == 0 && sy[i] == 0) continue;
+    for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
+      if (sx[i] == 0 && sy[i] == 0) return;
       Real dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
       for (const Index j : nl.of(i)) {
         const Real rx = s.x[i] - s.x[j], ry = s.y[i] - s.y[j];
@@ -163,7 +153,7 @@ ShiftSummary apply_shift(ParticleSet& s, const NeighbourList& nl, const CubicSpl
       }
       dvx[i] = dudx * sx[i] + dudy * sy[i];
       dvy[i] = dvdx * sx[i] + dvdy * sy[i];
-    }
+    });
     for (std::size_t i = 0; i < n; ++i) {
       s.vx[i] += dvx[i];
       s.vy[i] += dvy[i];

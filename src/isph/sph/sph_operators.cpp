@@ -3,28 +3,22 @@
 #include <cmath>
 #include <cstddef>
 
-namespace isph {
+#include "isph/sph/balanced_rows.hpp"
 
-namespace {
-inline std::ptrdiff_t count_of(const ParticleSet& s) {
-  return static_cast<std::ptrdiff_t>(s.size());
-}
-}  // namespace
+namespace isph {
 
 // book: density_summation
 void density_summation(const ParticleSet& s, const NeighbourList& nl,
                        const CubicSplineKernel2D& kernel, std::span<Real> rho_out) {
   const Real w0 = kernel.W(0.0);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real rho = s.m[i] * w0;  // the self term j = i of Eq. (2)
     for (const Index j : nl.of(i)) {
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
       rho += s.m[j] * kernel.W(std::sqrt(dx * dx + dy * dy));  // Eq. (2)
     }
     rho_out[i] = rho;
-  }
+  });
 }
 // book: end density_summation
 
@@ -32,9 +26,7 @@ void density_summation(const ParticleSet& s, const NeighbourList& nl,
 void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            const CubicSplineKernel2D& kernel, std::span<const Real> fx,
                            std::span<const Real> fy, std::span<Real> div_out) {
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real sum = 0;
     for (const Index j : nl.of(i)) {
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
@@ -42,16 +34,14 @@ void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
       sum += s.m[j] * F * ((fx[j] - fx[i]) * dx + (fy[j] - fy[i]) * dy);  // Eq. (3)
     }
     div_out[i] = sum / s.rho[i];
-  }
+  });
 }
 // book: end divergence_difference
 
 void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
                           const CubicSplineKernel2D& kernel, std::span<const Real> fx,
                           std::span<const Real> fy, std::span<Real> div_out) {
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     const Real inv_rho_i2 = 1.0 / (s.rho[i] * s.rho[i]);
     Real sum = 0;
     for (const Index j : nl.of(i)) {
@@ -63,7 +53,7 @@ void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
       sum += s.m[j] * F * (gx * dx + gy * dy);  // Eqs. (4)/(5)
     }
     div_out[i] = s.rho[i] * sum;
-  }
+  });
 }
 
 namespace {
@@ -77,9 +67,7 @@ void viscous_and_rate_pass(const ParticleSet& s, const NeighbourList& nl, const 
                            std::span<Real> rate_out) {
   const Real eta2 = eta * eta;
   const Real mu_i_plus_mu_j = 2.0 * mu;  // constant viscosity
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < count_of(s); ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real ax = 0, ay = 0, rate = 0;
     // book: viscous_and_rate_pair
     for (const Index j : nl.of(i)) {
@@ -102,7 +90,7 @@ void viscous_and_rate_pass(const ParticleSet& s, const NeighbourList& nl, const 
       ay_out[i] = ay;
     }
     if constexpr (kRate) rate_out[i] = rate;
-  }
+  });
 }
 }  // namespace
 

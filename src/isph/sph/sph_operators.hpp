@@ -43,6 +43,7 @@ thread count.
 #include <cmath>
 #include <span>
 
+#include "isph/sph/balanced_rows.hpp"
 #include "isph/sph/kernel.hpp"
 #include "isph/sph/neighbour_search.hpp"
 #include "isph/sph/particles.hpp"
@@ -102,10 +103,7 @@ void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& 
                                      const CubicSplineKernel2D& kernel, std::span<const Real> p,
                                      PressureSeen&& p_seen, std::span<Real> gx_out,
                                      std::span<Real> gy_out) {
-  const auto n = static_cast<std::ptrdiff_t>(s.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     const Real pi_over_rho_i2 = p[i] / (s.rho[i] * s.rho[i]);
     Real gx = 0, gy = 0;
     for (const Index j : nl.of(i)) {
@@ -117,7 +115,7 @@ void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& 
     }
     gx_out[i] = gx;
     gy_out[i] = gy;
-  }
+  });
 }
 // book: end pressure_gradient
 
