@@ -32,7 +32,9 @@ target is written beside the numbers.
 2. *A small scaling sweep*: the tank at rest (step_scaling.hpp, the same
    measurement as verification/benchmarks/scaling_benchmark.cpp, which goes
    to 1e6 particles) at four spacings up to about 4e4 particles, 2 warm-up
-   and 10 timed steps each, both preconditioners; the least-squares
+   and 30 timed steps each (10 gave the largest point 1.31 and 1.82 us a
+   particle-step in two reports of bit-identical code), both
+   preconditioners; the least-squares
    exponent p of t_step ~ N^p. OUT/performance/scaling.csv.
 3. *The PPE solver and tolerance on the gate*, gate.json with GMRES and
    with BiCGSTAB (both with the multigrid) at solver.tolerance in {1e-2,
@@ -208,7 +210,7 @@ void scaling_sweep(Context& ctx, const fs::path& dir) {
   // Spacings for about 2.3e3, 5e3, 1.4e4, 3.7e4 particles (quick: 6e2 ... 2.3e3).
   const std::vector<Real> spacings =
       ctx.quick ? std::vector<Real>{0.007, 0.005, 0.0035} : std::vector<Real>{0.0035, 0.0022, 0.0013, 0.0008};
-  const int warmup = 2, timed = ctx.quick ? 5 : 10;
+  const int warmup = 2, timed = ctx.quick ? 5 : 30;
   std::vector<std::vector<double>> rows;
   const std::pair<const char*, PpePreconditioner> solvers[] = {{"jacobi", PpePreconditioner::Diagonal},
                                                                {"amg", PpePreconditioner::Multigrid}};
