@@ -37,7 +37,9 @@ target_compile_definitions(isph_unit_tests PRIVATE ISPH_SOURCE_DIR="${PROJECT_SO
 # ctest -j2 runs two test processes on two cores: a short OpenMP spin, so
 # that a thread waiting at a barrier does not starve the other process
 # (src/cli/openmp_wait.hpp; the programs set it themselves).
-gtest_discover_tests(isph_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
+# TIMEOUT: a barrier that loses a wake-up hangs rather than fails
+# (tests/sph/team_barrier_test.cpp); the slowest test takes seconds.
+gtest_discover_tests(isph_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit TIMEOUT 600
                      ENVIRONMENT "GOMP_SPINCOUNT=10000" DISCOVERY_TIMEOUT 60)
 
 # The scene reader (label unit: under a second).

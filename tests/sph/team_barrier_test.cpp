@@ -87,7 +87,21 @@ TEST(TeamBarrier, IsNamedOnlyWithinItsScope) {
     EXPECT_EQ(team_barrier(), &outer);
   }
   EXPECT_EQ(team_barrier(), nullptr);
-  barrier();  // one thread, outside a region: returns at once
+}
+
+TEST(TeamBarrier, ANestedTeamDoesNotTakeTheOuterTeamsBarrier) {
+  SpinBarrier outer;
+  SpinBarrier* seen_inside = &outer;  // overwritten by the nested team's master
+  const UseTeamBarrier use(outer);
+  EXPECT_EQ(team_barrier(), &outer);
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp master
+    seen_inside = team_barrier();  // one level deeper than the name
+  }
+  // Had the master kept `outer`, isph::barrier() in this region would wait
+  // on it for two threads while the other thread waits on OpenMP's.
+  EXPECT_EQ(seen_inside, nullptr);
 }
 
 }  // namespace

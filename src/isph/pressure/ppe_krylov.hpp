@@ -114,11 +114,13 @@ inline constexpr Eigen::Index kTeamMinRows = 1024;
 /// first guess the team from kTeamSolveMinRows), and tell it what the solve
 /// cost per iteration and unknown (`iterations`: written by the solve).
 /// Alone means outside any parallel region, not in a region of one thread
-/// (`omp parallel if`): there every barrier of the kernels still ends in a
-/// futex system call (libgomp wakes the team's waiters even when there are
-/// none), 37 an iteration, 123e3 in the dam break (strace -c), about 5 % of
-/// its run; outside a region the kernels' work-sharing constructs have no
-/// barrier at all. The arithmetic is the same either way, so are the bits.
+/// (`omp parallel if`): there, when the kernels ended in OpenMP's barriers,
+/// every one ended in a futex system call (libgomp wakes the team's waiters
+/// even when there are none), 37 an iteration, 123e3 in the dam break
+/// (strace -c), about 5 % of its run. The team's kernels now end in the
+/// team's own barrier (team_barrier.hpp), which a team of one skips, but a
+/// region still costs its fork and join. The arithmetic is the same either
+/// way, so are the bits.
 template <class Solve>
 inline void run_on_team_or_alone(ThreadChoice& choice, Eigen::Index n, const int& iterations,
                                  Solve&& solve) {
@@ -168,8 +170,9 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
     int turn = 0;
     const Real bn2 = team::dot(scratch, turn, b, b);  // every thread gets the same value
     team::residual(K, x, b, r);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
+    isph::barrier();
     Real rn2 = team::dot(scratch, turn, r, r);
     const Real target2 = tol * tol * bn2;
     Real rho = 1, alpha = 1, omega = 1;
@@ -183,8 +186,9 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
         // r has become orthogonal to the shadow residual r0: restart from
         // the true residual [vanderVorst1992, §3] (Eigen does the same).
         team::residual(K, x, b, r);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (Eigen::Index i = 0; i < n; ++i) r0[i] = r[i];
+        isph::barrier();
         rho_new = r0_norm2 = team::dot(scratch, turn, r, r);
       }
       // book: bicgstab_iteration
@@ -202,8 +206,9 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
         return s.segment(first, len).squaredNorm();
       });
       if (s_norm2 <= target2) {  // converged half way: x += alpha y
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (Eigen::Index i = 0; i < n; ++i) x[i] += alpha * y[i];
+        isph::barrier();
         rn2 = s_norm2;
         break;
       }
@@ -223,7 +228,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
     // The true residual, not the recurrence's.
     team::residual(K, x, b, r);
     const Real true2 = team::dot(scratch, turn, r, r);
-#pragma omp single
+#pragma omp single nowait  // read after the region's join
     {
       iterations = k;
       b_norm2 = bn2;
@@ -376,7 +381,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
       // (round-off), the loop restarts from the true residual.
     }
     const Real true2 = beta * beta;
-#pragma omp single
+#pragma omp single nowait  // read after the region's join
     {
       iterations = k;
       b_norm2 = bn2;

@@ -139,7 +139,7 @@ ShiftSummary apply_shift(ParticleSet& s, const NeighbourList& nl, const CubicSpl
   }
   if (p.correct_velocity) {  // [Xu2009, Eq. (34)]: v_i += (grad v)_i . dr_s, from the unshifted positions
     std::vector<Real> dvx(n, 0.0), dvy(n, 0.0);
-    for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
+    for_each_particle_balanced(nl, n, [&](std::size_t i) {
       if (sx[i] == 0 && sy[i] == 0) return;
       Real dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
       for (const Index j : nl.of(i)) {

@@ -23,6 +23,7 @@ depend on how the particles are shared.
 #include <omp.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <utility>
 
@@ -30,14 +31,17 @@ depend on how the particles are shared.
 
 namespace isph {
 
-/// The weight of a particle beyond its pairs, in pairs.
+/// The weight of a particle beyond its pairs, in pairs: its own loads and
+/// stores. The value hardly matters: on the dam break the dummies' 1016
+/// rows move the cut of two threads by some 50 particles of 5502.
 inline constexpr std::size_t kRowWeight = 2;
 
 /// The first particle of thread t's range among `threads`, of the first
 /// `count` particles of nl (count <= nl.particle_count()).
 inline std::size_t balanced_row_begin(const NeighbourList& nl, std::size_t count, int t, int threads) {
-  if (t <= 0) return 0;
+  if (t <= 0 || count == 0) return 0;
   if (t >= threads) return count;
+  assert(count < nl.offset.size());
   // weight(i) = offset[i] - offset[0] + kRowWeight i: increasing in i
   const auto weight = [&](std::size_t i) {
     return static_cast<std::size_t>(nl.offset[i] - nl.offset[0]) + kRowWeight * i;

@@ -18,9 +18,9 @@ two threads 0.87 of its time, the whole run on two threads 0.83-0.95
 The barrier is the textbook centralised one: a count of arrivals and a
 generation number. The last thread to arrive resets the count and advances
 the generation; the others spin on the generation, with a pause, for
-`kSpins` rounds (the length of the short OpenMP spin the command line sets,
-cli/openmp_wait.hpp, so that a thread whose partner has lost its core does
-not burn its own time slice), then sleep on it (std::atomic::wait). They
+`spin_rounds()` rounds (those of the short OpenMP spin the command line
+sets, cli/openmp_wait.hpp, so that a thread whose partner has lost its core
+does not burn its own time slice), then sleep on it (std::atomic::wait). They
 count themselves as sleepers first, and the last thread wakes them only if
 there are any: the only system calls left are those of a thread that
 really sleeps. Sequentially consistent operations on the sleepers' count
@@ -44,7 +44,10 @@ have two barriers.
 
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
+#include <cstring>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -54,8 +57,26 @@ namespace isph {
 
 class SpinBarrier {
  public:
-  /// Rounds of spinning before a waiting thread sleeps.
+  /// Rounds of spinning before a waiting thread sleeps: those of the short
+  /// OpenMP spin the command line sets (cli::kShortSpin, 10 000; a pause is
+  /// about 19 ns here, so some 190 us), or the user's GOMP_SPINCOUNT, or
+  /// none with OMP_WAIT_POLICY=passive, as libgomp would read them.
   static constexpr int kSpins = 10000;
+  static int spin_rounds() {
+    static const int rounds = [] {
+      if (const char* c = std::getenv("GOMP_SPINCOUNT")) {
+        if (std::strncmp(c, "infinit", 7) == 0) return 1000000000;  // "infinite", "infinity"
+        char* end = nullptr;
+        const long v = std::strtol(c, &end, 10);
+        if (end != c && v >= 0) return static_cast<int>(std::min(v, 1000000000L));
+      }
+      if (const char* p = std::getenv("OMP_WAIT_POLICY")) {
+        if (std::strcmp(p, "passive") == 0 || std::strcmp(p, "PASSIVE") == 0) return 0;
+      }
+      return kSpins;
+    }();
+    return rounds;
+  }
 
   /// Every thread of a team of `threads` calls it; all return once all have.
   void wait(int threads) {
@@ -66,7 +87,8 @@ class SpinBarrier {
       if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
       return;
     }
-    for (int spin = 0; spin < kSpins; ++spin) {
+    const int rounds = spin_rounds();
+    for (int spin = 0; spin < rounds; ++spin) {
       if (generation_.load(std::memory_order_acquire) != generation) return;
       pause();
     }
@@ -89,25 +111,33 @@ class SpinBarrier {
 };
 
 namespace detail {
-inline thread_local SpinBarrier* current_team_barrier = nullptr;
-}
+struct NamedBarrier {
+  SpinBarrier* barrier = nullptr;
+  int level = -1;  ///< the nesting level (omp_get_level) of the team that named it
+};
+inline thread_local NamedBarrier current_team_barrier;
+}  // namespace detail
 
-/// The barrier named by this thread's team, or nullptr.
-inline SpinBarrier* team_barrier() { return detail::current_team_barrier; }
+/// The barrier named by this thread's team, or nullptr (also when the thread
+/// is now in a team nested inside the one that named it).
+inline SpinBarrier* team_barrier() {
+  const detail::NamedBarrier& n = detail::current_team_barrier;
+  return n.barrier != nullptr && n.level == omp_get_level() ? n.barrier : nullptr;
+}
 
 /// For the life of the object, this thread's team uses `b`. Every thread of
 /// the team makes one, at the top of the parallel region.
 class UseTeamBarrier {
  public:
   explicit UseTeamBarrier(SpinBarrier& b) : saved_(detail::current_team_barrier) {
-    detail::current_team_barrier = &b;
+    detail::current_team_barrier = {&b, omp_get_level()};
   }
   ~UseTeamBarrier() { detail::current_team_barrier = saved_; }
   UseTeamBarrier(const UseTeamBarrier&) = delete;
   UseTeamBarrier& operator=(const UseTeamBarrier&) = delete;
 
  private:
-  SpinBarrier* saved_;
+  detail::NamedBarrier saved_;
 };
 
 /// The barrier of the calling team: none on one thread (or outside a
