@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "isph/projections/step_workspace.hpp"
+
 namespace isph {
 
 namespace {
@@ -566,7 +568,12 @@ double run_memory_mib(double particles) {
   // GMRES kept its preconditioned directions, the multigrid R = P^T and
   // R K, the neighbour list twice its pairs' room and, at two threads, a
   // malloc arena a thread. Before the outputs were streamed, 2180 at 1e5.)
-  return (917.0 * particles + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
+  // Plus the pairs' F_ij the divergence-free projection keeps from the PPE
+  // source for the PPE rows and the pressure gradient, at most
+  // StepWorkspace::kPairFMaxBytes: measured 151 bytes a particle on the tank
+  // at 3.7e4 particles (43.9 MB against 38.4), none at 1e6, over the budget.
+  const double pair_F = std::min(160.0 * particles, static_cast<double>(StepWorkspace::kPairFMaxBytes));
+  return (917.0 * particles + pair_F + 8.0 * 1024.0 * 1024.0) / (1024.0 * 1024.0);
 }
 
 double memory_limit_mib(const Scene& scene) {

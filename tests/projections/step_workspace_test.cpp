@@ -40,6 +40,69 @@ TEST(StepWorkspace, PredictedVelocityAtRestIsGravityEq10Eq11) {
   EXPECT_EQ(fluid, 280U);
 }
 
+// Property: the F_ij the PPE source of Eq. (25) keeps (pair_F) are those
+// of the pairs at these positions, bit for bit, and the PPE matrix and the
+// corrected velocities built from them are those built without them, bit
+// for bit (the same function of the same r_ij); a search or a move drops
+// them. The second workspace drops them by searching again after the
+// source: the same positions, so the same list and densities.
+TEST(StepWorkspace, KeptPairFGiveTheBitsOfComputedOnes) {
+  TankState a(4, 0.05), b(4, 0.05);
+  StepWorkspace wa(a.params, a.s, a.map), wb(b.params, b.s, b.map);
+  for (StepWorkspace* w : {&wa, &wb}) {
+    w->search_and_density();
+    w->save_start_of_step();  // r_t for update_positions below
+    w->flag_free_surface();
+    EXPECT_TRUE(w->pair_F().empty());
+    DivergenceFreeProjection::build_source(*w, kDt);
+  }
+  const NeighbourList& nl = wa.neighbours();
+  ASSERT_EQ(wa.pair_F().size(), nl.pair_count());
+  for (std::size_t i = 0; i < a.s.size(); ++i) {
+    for (auto k = static_cast<std::size_t>(nl.offset[i]); k < static_cast<std::size_t>(nl.offset[i + 1]); ++k) {
+      const auto j = static_cast<std::size_t>(nl.index[k]);
+      const Real dx = a.s.x[i] - a.s.x[j], dy = a.s.y[i] - a.s.y[j];
+      ASSERT_EQ(wa.pair_F()[k], wa.kernel().dWdr_over_r(std::sqrt(dx * dx + dy * dy))) << "pair " << k;
+    }
+  }
+  wb.search_and_density();
+  wb.flag_free_surface();
+  EXPECT_TRUE(wb.pair_F().empty());
+  (void)wa.solve_pressure();
+  (void)wb.solve_pressure();
+  const auto& A = wa.ppe().matrix();
+  const auto& B = wb.ppe().matrix();
+  ASSERT_EQ(A.nonZeros(), B.nonZeros());
+  for (Eigen::Index k = 0; k < A.nonZeros(); ++k) ASSERT_EQ(A.valuePtr()[k], B.valuePtr()[k]) << "entry " << k;
+  wa.correct_velocity(kDt);
+  wb.correct_velocity(kDt);
+  for (std::size_t i = 0; i < a.s.size(); ++i) {
+    ASSERT_EQ(a.s.p[i], b.s.p[i]) << "particle " << i;
+    ASSERT_EQ(a.s.vx[i], b.s.vx[i]) << "particle " << i;
+    ASSERT_EQ(a.s.vy[i], b.s.vy[i]) << "particle " << i;
+  }
+  EXPECT_FALSE(wa.pair_F().empty());
+  wa.update_positions(kDt);
+  EXPECT_TRUE(wa.pair_F().empty());
+  DivergenceFreeProjection::build_source(wa, kDt);  // kept again, then a search drops them
+  EXPECT_FALSE(wa.pair_F().empty());
+  wa.search_and_density();
+  EXPECT_TRUE(wa.pair_F().empty());
+}
+
+// Property: F_ij of another list are refused, naming the call.
+TEST(StepWorkspace, PairFOfAnotherListAreRefused) {
+  TankState t(1, 0.0);
+  StepWorkspace ws(t.params, t.s, t.map);
+  ws.search_and_density();
+  ws.flag_free_surface();
+  const std::vector<Real> wrong(ws.neighbours().pair_count() + 1, 1.0);
+  PressurePoissonSolver ppe;
+  EXPECT_THROW(ppe.assemble(t.s, ws.neighbours(), ws.kernel(), t.params.eta(), t.map, t.params.ppe, t.params.dx,
+                            wrong),
+               std::logic_error);
+}
+
 // Property: §3.5's doubled pressure gradient at the surface: from the same
 // V* and P, V_{t+1} - V* with surface_gradient_factor 2 is twice that with
 // factor 1 at surface particles (to round-off, 1e-12 of the change) and

@@ -140,11 +140,12 @@ void apply_dummy_pressure(ParticleSet& s, const BoundaryMap& map) {
 
 void pressure_gradient_with_walls(const ParticleSet& s, const NeighbourList& nl,
                                   const CubicSplineKernel2D& kernel, const BoundaryMap& map,
-                                  std::span<Real> gx_out, std::span<Real> gy_out) {
+                                  std::span<Real> gx_out, std::span<Real> gy_out,
+                                  std::span<const Real> pair_F) {
   pressure_gradient_over_rho_seen(
       s, nl, kernel, s.p,
       [&](std::size_t i, Index j) { return s.p[pressure_partner(s, map, j, s.x[i], s.y[i])]; },  // E-15
-      gx_out, gy_out);
+      gx_out, gy_out, pair_F);
 }
 
 namespace {

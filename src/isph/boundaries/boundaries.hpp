@@ -133,9 +133,11 @@ void apply_dummy_pressure(ParticleSet& s, const BoundaryMap& map);
 
 /// (1/rho) grad P in the symmetric form of sph_operators.hpp, with each
 /// dummy j carrying the pressure of its facing wall for particle i (E-15).
+/// `pair_F`: the pairs' F_ij kept at these positions, or empty.
 void pressure_gradient_with_walls(const ParticleSet& s, const NeighbourList& nl,
                                   const CubicSplineKernel2D& kernel, const BoundaryMap& map,
-                                  std::span<Real> gx_out, std::span<Real> gy_out);
+                                  std::span<Real> gx_out, std::span<Real> gy_out,
+                                  std::span<const Real> pair_F = {});
 
 /// Where the repulsive force measures its distance from.
 /// - WallParticles: from each wall particle [Monaghan1994] (the usual form).

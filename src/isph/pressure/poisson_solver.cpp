@@ -5,12 +5,15 @@
 #include <numeric>
 #include <sstream>
 
+#include "isph/sph/sph_operators.hpp"
+
 namespace isph {
 
 template <class Form>
 void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList& nl,
                                       const CubicSplineKernel2D& kernel, Real eta,
-                                      const BoundaryMap& map, FreeSurfacePressure surface, Real dx) {
+                                      const BoundaryMap& map, FreeSurfacePressure surface, Real dx,
+                                      std::span<const Real> pair_F) {
   const std::size_t n = s.size();
   const Real eta2 = eta * eta;
   const bool air_ghost = has_air_ghosts(surface);
@@ -69,10 +72,13 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
     Real support = 0;  // sum_j m_j g_ij, the geometric weight of the real support
     Real s1x = 0, s1y = 0;  // sum_j m_j g_ij (r_j - r_i), its first moment
     // book: ppe_row
-    for (const Index j : nl.of(i)) {
+    const auto first = static_cast<std::size_t>(nl.offset[i]);
+    const std::span<const Index> list = nl.of(i);
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      const Index j = list[q];
       const Real dxij = s.x[i] - s.x[j], dyij = s.y[i] - s.y[j];
       const Real r2 = dxij * dxij + dyij * dyij;
-      const Real g = kernel.dWdr_over_r(std::sqrt(r2)) * r2 / (r2 + eta2);
+      const Real g = pair_F_or_computed(pair_F, first + q, kernel, r2) * r2 / (r2 + eta2);
       support += s.m[j] * g;
       s1x -= s.m[j] * g * dxij;
       s1y -= s.m[j] * g * dyij;
@@ -230,16 +236,20 @@ void PressurePoissonSolver::check_anchors(const ParticleSet& s, UnanchoredGroups
 
 void PressurePoissonSolver::assemble(const ParticleSet& s, const NeighbourList& nl,
                                      const CubicSplineKernel2D& kernel, Real eta,
-                                     const BoundaryMap& map, const PpeParameters& params, Real dx) {
+                                     const BoundaryMap& map, const PpeParameters& params, Real dx,
+                                     std::span<const Real> pair_F) {
+  if (!pair_F.empty() && pair_F.size() != nl.pair_count()) {
+    throw std::logic_error("PressurePoissonSolver::assemble: pair_F is not of this neighbour list");
+  }
   const FreeSurfacePressure air = params.free_surface_pressure;
   // Multigrid reuses its set-up over steps, which needs the same rows in the
   // same order: the stable numbering. BiCGSTAB + Jacobi keeps the paper's
   // system, the unknowns alone.
   dirichlet_rows_ = params.preconditioner == PpePreconditioner::Multigrid && !has_air_ghosts(air);
   if (params.laplacian == PressureLaplacian::ShaoLo2003) {
-    fill_rows<PressureLaplacianShaoLo2003>(s, nl, kernel, eta, map, air, dx);
+    fill_rows<PressureLaplacianShaoLo2003>(s, nl, kernel, eta, map, air, dx, pair_F);
   } else {
-    fill_rows<PressureLaplacianLee2008>(s, nl, kernel, eta, map, air, dx);
+    fill_rows<PressureLaplacianLee2008>(s, nl, kernel, eta, map, air, dx, pair_F);
   }
   check_anchors(s, params.unanchored_groups);
 }

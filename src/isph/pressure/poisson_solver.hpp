@@ -154,8 +154,11 @@ class PressurePoissonSolver {
   /// `dx` is the lattice spacing (the full support of `air_ghost`).
   /// A group of unknowns with no Dirichlet anchor: PpeError, or with
   /// params.unanchored_groups = atmospheric its rows become P = 0.
+  /// `pair_F`: the pairs' F_ij kept at these positions (sph_operators.hpp),
+  /// or empty: each row computes them.
   void assemble(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
-                Real eta, const BoundaryMap& map, const PpeParameters& params, Real dx);
+                Real eta, const BoundaryMap& map, const PpeParameters& params, Real dx,
+                std::span<const Real> pair_F = {});
 
   /// Solve for the source b (one entry per particle; only unknowns read) and
   /// write the pressure of every particle: unknowns from the solve, surface
@@ -204,7 +207,8 @@ class PressurePoissonSolver {
  private:
   template <class Form>
   void fill_rows(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,
-                 Real eta, const BoundaryMap& map, FreeSurfacePressure surface, Real dx);
+                 Real eta, const BoundaryMap& map, FreeSurfacePressure surface, Real dx,
+                 std::span<const Real> pair_F);
   void check_anchors(const ParticleSet& s, UnanchoredGroups policy);
   KrylovReport solve_multigrid(const PpeParameters& params);
 

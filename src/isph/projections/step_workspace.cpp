@@ -19,6 +19,7 @@ void resize_all(std::size_t n, V&... v) {
 
 void StepWorkspace::search_and_density() {
   viscous_ready_ = false;  // new neighbours: the viscous term of error_index_and_next_viscous is stale
+  pair_F_ready_ = false;
   auto t0 = Clock::now();
   cells_.build(s_.x, s_.y);
   cells_.find_neighbours(s_.x, s_.y, nl_, first_dummy());
@@ -91,6 +92,7 @@ void StepWorkspace::predict_velocity(Real dt) {
 }
 
 void StepWorkspace::predict_positions(PredictWith which, Real dt) {
+  pair_F_ready_ = false;  // the particles move
   const auto& vx = which == PredictWith::StartVelocity ? vx0_ : s_.vx;
   const auto& vy = which == PredictWith::StartVelocity ? vy0_ : s_.vy;
   for (std::size_t i = 0; i < s_.size(); ++i) {
@@ -100,6 +102,16 @@ void StepWorkspace::predict_positions(PredictWith which, Real dt) {
   }
 }
 // book: end predictor
+
+std::span<Real> StepWorkspace::pair_F_to_fill() {
+  pair_F_ready_ = false;
+  if (nl_.pair_count() * sizeof(Real) > kPairFMaxBytes) {
+    std::vector<Real>().swap(pair_F_);
+    return {};
+  }
+  pair_F_.resize(nl_.pair_count());
+  return pair_F_;
+}
 
 std::size_t StepWorkspace::flag_free_surface() {
   const auto t0 = Clock::now();
@@ -111,7 +123,7 @@ std::size_t StepWorkspace::flag_free_surface() {
 
 PpeReport StepWorkspace::solve_pressure() {
   auto t0 = Clock::now();
-  ppe_.assemble(s_, nl_, kernel_, params_.eta(), map_, params_.ppe, params_.dx);
+  ppe_.assemble(s_, nl_, kernel_, params_.eta(), map_, params_.ppe, params_.dx, pair_F());
   timings.ppe_assembly += since(t0);
   t0 = Clock::now();
   const PpeReport report =
@@ -128,7 +140,7 @@ void StepWorkspace::correct_velocity(Real dt) {
   auto& grad_x = ax_;
   auto& grad_y = ay_;
   resize_all(s_.size(), grad_x, grad_y);
-  pressure_gradient_with_walls(s_, nl_, kernel_, map_, grad_x, grad_y);  // (1/rho*) grad P
+  pressure_gradient_with_walls(s_, nl_, kernel_, map_, grad_x, grad_y, pair_F());  // (1/rho*) grad P
   if (has_air_ghosts(params_.ppe.free_surface_pressure)) {
     add_air_ghost_gradient(s_, nl_, kernel_, grad_x, grad_y, params_.ppe.free_surface_pressure,
                            params_.dx);  // the air (E-13)
@@ -145,6 +157,7 @@ void StepWorkspace::correct_velocity(Real dt) {
 }
 
 void StepWorkspace::update_positions(Real dt) {
+  pair_F_ready_ = false;  // the particles move
   for (std::size_t i = 0; i < s_.size(); ++i) {
     if (s_.kind[i] != ParticleKind::Fluid) continue;
     s_.x[i] = x0_[i] + 0.5 * (vx0_[i] + s_.vx[i]) * dt;  // Eqs. (15), (23)
@@ -154,6 +167,7 @@ void StepWorkspace::update_positions(Real dt) {
 // book: end corrector
 
 ShiftSummary StepWorkspace::shift_particles(Real dt) {
+  pair_F_ready_ = false;  // the particles move
   const auto t0 = Clock::now();
   const ShiftingParameters& p = params_.shifting;
   resize_all(s_.size(), shift_x_, shift_y_);

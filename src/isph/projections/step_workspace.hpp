@@ -19,6 +19,7 @@ only for the free-surface flags and E_d (scheme_weakly_compressible.hpp).
 #pragma once
 
 #include <chrono>
+#include <span>
 #include <vector>
 
 #include "isph/boundaries/boundaries.hpp"
@@ -101,6 +102,29 @@ class StepWorkspace {
 
   [[nodiscard]] const NeighbourList& neighbours() const { return nl_; }
   [[nodiscard]] const CubicSplineKernel2D& kernel() const { return kernel_; }
+
+  /// F_ij = (dW/dr)/r of every pair of neighbours() at the present
+  /// positions, kept by the pass of the PPE source of Eq. (25) for the PPE
+  /// rows and the pressure gradient, which run at the same r* over the same
+  /// list and would compute them again (sph_operators.hpp: the same bits).
+  /// Measured: the dam break on one thread 0.880 of its time, the gate of
+  /// Table 1 0.860 (ab_timing.py, 4-5 alternating runs). Empty when not
+  /// kept: another projection, a search or a move since, or more pairs than
+  /// kPairFMaxBytes holds.
+  [[nodiscard]] std::span<const Real> pair_F() const {
+    return pair_F_ready_ ? std::span<const Real>(pair_F_) : std::span<const Real>{};
+  }
+  /// At most this much memory for pair_F (8 B a pair, about 170 B a
+  /// particle): the tank of 1.01e6 particles peaked at 898 B a particle
+  /// without it and at 1058 B with it (/usr/bin/time -v), over the 1 KiB a
+  /// particle the suite keeps to at 1e6, so from about 4e5 particles on the
+  /// pairs' F are computed in each pass instead. The bits are the same
+  /// either way; only time and memory differ.
+  static constexpr std::size_t kPairFMaxBytes = std::size_t{64} << 20;
+  /// The array for the source's pass to fill (one entry per pair), or empty
+  /// over the budget; pair_F_kept() after the pass makes it pair_F().
+  std::span<Real> pair_F_to_fill();
+  void pair_F_kept() { pair_F_ready_ = !pair_F_.empty() && pair_F_.size() == nl_.pair_count(); }
   [[nodiscard]] const std::vector<Real>& summation_density() const { return rho_sum_; }
   [[nodiscard]] const PressurePoissonSolver& ppe() const { return ppe_; }
   [[nodiscard]] PressurePoissonSolver& ppe() { return ppe_; }
@@ -138,6 +162,8 @@ class StepWorkspace {
   std::vector<Real> shift_x_, shift_y_;  // the shifts of one shifting phase
   std::vector<Real> rate_;  // continuity rates of the error index's pass
   bool viscous_ready_ = false;  // ax_, ay_ hold the viscous term of the present state
+  std::vector<Real> pair_F_;    // see pair_F()
+  bool pair_F_ready_ = false;   // pair_F_ holds the F_ij of the present positions and list
 };
 
 }  // namespace isph

@@ -25,12 +25,18 @@ void density_summation(const ParticleSet& s, const NeighbourList& nl,
 // book: divergence_difference
 void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            const CubicSplineKernel2D& kernel, std::span<const Real> fx,
-                           std::span<const Real> fy, std::span<Real> div_out) {
+                           std::span<const Real> fy, std::span<Real> div_out,
+                           std::span<Real> pair_F_out) {
+  const bool keep = !pair_F_out.empty();
   for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real sum = 0;
-    for (const Index j : nl.of(i)) {
+    const auto first = static_cast<std::size_t>(nl.offset[i]);
+    const std::span<const Index> list = nl.of(i);
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      const Index j = list[q];
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
       const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));  // grad_i W_ij = F r_ij
+      if (keep) pair_F_out[first + q] = F;
       sum += s.m[j] * F * ((fx[j] - fx[i]) * dx + (fy[j] - fy[i]) * dy);  // Eq. (3)
     }
     div_out[i] = sum / s.rho[i];

@@ -61,9 +61,21 @@ void density_summation(const ParticleSet& s, const NeighbourList& nl,
                        const CubicSplineKernel2D& kernel, std::span<Real> rho_out);
 
 /// Eq. (3): difference-form divergence of (fx, fy), using s.rho and s.m.
+/// With `pair_F_out` (one entry per pair of nl, in nl's order) it also keeps
+/// F_ij = (dW/dr)/r of every pair, grad_i W_ij = F_ij r_ij, for the passes
+/// that follow at the same positions (pair_F below).
 void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            const CubicSplineKernel2D& kernel, std::span<const Real> fx,
-                           std::span<const Real> fy, std::span<Real> div_out);
+                           std::span<const Real> fy, std::span<Real> div_out,
+                           std::span<Real> pair_F_out = {});
+
+/// The F_ij a pass reads instead of computing (`pair_F`: empty, or one per
+/// pair of nl, kept by divergence_difference at these very positions):
+/// the same function of the same r_ij, so the same bits.
+[[nodiscard]] inline Real pair_F_or_computed(std::span<const Real> pair_F, std::size_t pair,
+                                             const CubicSplineKernel2D& kernel, Real r2) {
+  return pair_F.empty() ? kernel.dWdr_over_r(std::sqrt(r2)) : pair_F[pair];
+}
 
 /// Eqs. (4)/(5): symmetric-form divergence of (fx, fy), using s.rho and s.m.
 void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
@@ -102,13 +114,16 @@ template <class PressureSeen>
 void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& nl,
                                      const CubicSplineKernel2D& kernel, std::span<const Real> p,
                                      PressureSeen&& p_seen, std::span<Real> gx_out,
-                                     std::span<Real> gy_out) {
+                                     std::span<Real> gy_out, std::span<const Real> pair_F = {}) {
   for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     const Real pi_over_rho_i2 = p[i] / (s.rho[i] * s.rho[i]);
     Real gx = 0, gy = 0;
-    for (const Index j : nl.of(i)) {
+    const auto first = static_cast<std::size_t>(nl.offset[i]);
+    const std::span<const Index> list = nl.of(i);
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      const Index j = list[q];
       const Real dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      const Real F = kernel.dWdr_over_r(std::sqrt(dx * dx + dy * dy));
+      const Real F = pair_F_or_computed(pair_F, first + q, kernel, dx * dx + dy * dy);
       const Real c = s.m[j] * (pi_over_rho_i2 + p_seen(i, j) / (s.rho[j] * s.rho[j])) * F;
       gx += c * dx;  // [ShaoLo2003, Eq. (11)]: m_j (P_i/rho_i^2 + P_j/rho_j^2) grad_i W_ij
       gy += c * dy;
