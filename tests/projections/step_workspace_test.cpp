@@ -101,6 +101,9 @@ TEST(StepWorkspace, PairFOfAnotherListAreRefused) {
   EXPECT_THROW(ppe.assemble(t.s, ws.neighbours(), ws.kernel(), t.params.eta(), t.map, t.params.ppe, t.params.dx,
                             wrong),
                std::logic_error);
+  std::vector<Real> gx(t.s.size()), gy(t.s.size());
+  EXPECT_THROW(pressure_gradient_with_walls(t.s, ws.neighbours(), ws.kernel(), t.map, gx, gy, wrong),
+               std::logic_error);
 }
 
 // Property: §3.5's doubled pressure gradient at the surface: from the same

@@ -238,9 +238,7 @@ void PressurePoissonSolver::assemble(const ParticleSet& s, const NeighbourList& 
                                      const CubicSplineKernel2D& kernel, Real eta,
                                      const BoundaryMap& map, const PpeParameters& params, Real dx,
                                      std::span<const Real> pair_F) {
-  if (!pair_F.empty() && pair_F.size() != nl.pair_count()) {
-    throw std::logic_error("PressurePoissonSolver::assemble: pair_F is not of this neighbour list");
-  }
+  check_pair_F(pair_F, nl, "PressurePoissonSolver::assemble");
   const FreeSurfacePressure air = params.free_surface_pressure;
   // Multigrid reuses its set-up over steps, which needs the same rows in the
   // same order: the stable numbering. BiCGSTAB + Jacobi keeps the paper's

@@ -42,6 +42,8 @@ thread count.
 
 #include <cmath>
 #include <span>
+#include <stdexcept>
+#include <string>
 
 #include "isph/sph/balanced_rows.hpp"
 #include "isph/sph/kernel.hpp"
@@ -72,6 +74,13 @@ void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
 /// The F_ij a pass reads instead of computing (`pair_F`: empty, or one per
 /// pair of nl, kept by divergence_difference at these very positions):
 /// the same function of the same r_ij, so the same bits.
+/// Throws std::logic_error naming `where` if pair_F is neither empty nor
+/// one entry per pair of nl (F_ij of another list would be read as this one's).
+inline void check_pair_F(std::span<const Real> pair_F, const NeighbourList& nl, const char* where) {
+  if (!pair_F.empty() && pair_F.size() != nl.pair_count()) {
+    throw std::logic_error(std::string(where) + ": pair_F is not of this neighbour list");
+  }
+}
 [[nodiscard]] inline Real pair_F_or_computed(std::span<const Real> pair_F, std::size_t pair,
                                              const CubicSplineKernel2D& kernel, Real r2) {
   return pair_F.empty() ? kernel.dWdr_over_r(std::sqrt(r2)) : pair_F[pair];
@@ -115,6 +124,7 @@ void pressure_gradient_over_rho_seen(const ParticleSet& s, const NeighbourList& 
                                      const CubicSplineKernel2D& kernel, std::span<const Real> p,
                                      PressureSeen&& p_seen, std::span<Real> gx_out,
                                      std::span<Real> gy_out, std::span<const Real> pair_F = {}) {
+  check_pair_F(pair_F, nl, "pressure_gradient_over_rho_seen");
   for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     const Real pi_over_rho_i2 = p[i] / (s.rho[i] * s.rho[i]);
     Real gx = 0, gy = 0;
