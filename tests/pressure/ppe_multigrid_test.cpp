@@ -428,6 +428,68 @@ TEST(Multigrid, RestrictionFromTheProlongationsRowsIsTheTransposesBits) {
   }
 }
 
+// Property: the team's products (multiply, multiply_add, residual,
+// multiply_and_dot), which sum two rows side by side, give every row the
+// bits of one row summed alone, entry by entry in its order (the reference
+// below, written out here). Matrices of an odd and an even number of rows,
+// rows of unequal length (the second of a pair longer, or shorter) and
+// empty rows; outside a region, and on teams of 2 and 3.
+TEST(TeamProducts, TwoRowsAtOnceHaveTheBitsOfOneRowAtATime) {
+  for (const int n : {1, 2, 7, 2048 + 3}) {
+    std::vector<Eigen::Triplet<Real>> entries;
+    for (int i = 0; i < n; ++i) {
+      const int length = i % 5 == 3 ? 0 : 1 + (i * 7) % 23;  // every fifth row empty
+      for (int q = 0; q < length; ++q) {
+        entries.emplace_back(i, (i + 13 * q) % n, std::sin(0.1 * i + 0.7 * q) + 0.3);
+      }
+    }
+    team::Matrix A(n, n);
+    A.setFromTriplets(entries.begin(), entries.end());
+    team::Vector x(n), b(n), c(n);
+    for (int i = 0; i < n; ++i) {
+      x[i] = std::cos(0.37 * i);
+      b[i] = 1.0 + std::sin(0.11 * i);
+      c[i] = std::sin(1.3 * i);
+    }
+    team::Vector Ax(n), r_ref(n), y0 = b;
+    for (int i = 0; i < n; ++i) {
+      Real s = 0, t = b[i];
+      for (team::Matrix::InnerIterator it(A, i); it; ++it) {
+        s += it.value() * x[it.col()];
+        t -= it.value() * x[it.col()];
+      }
+      Ax[i] = s;
+      r_ref[i] = t;
+    }
+    for (const int threads : {1, 2, 3}) {
+      team::Vector y(n), added = y0, r(n), y_dot(n);
+      Real d = 0;
+      team::DotScratch scratch;
+      scratch.reserve(n);
+#pragma omp parallel num_threads(threads)
+      {
+        int turn = 0;
+        team::multiply(A, x, y);
+        team::multiply_add(A, x, added);
+        team::residual(A, x, b, r);
+        const Real dd = team::multiply_and_dot(scratch, turn, A, x, y_dot, c);
+#pragma omp single
+        d = dd;
+      }
+      for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(y[i], Ax[i]) << "multiply, n " << n << ", threads " << threads << ", row " << i;
+        ASSERT_EQ(added[i], y0[i] + Ax[i]) << "multiply_add, row " << i;
+        ASSERT_EQ(r[i], r_ref[i]) << "residual, row " << i;
+        ASSERT_EQ(y_dot[i], Ax[i]) << "multiply_and_dot, row " << i;
+      }
+      team::DotScratch alone;
+      alone.reserve(n);
+      int turn = 0;
+      EXPECT_EQ(d, team::dot(alone, turn, Ax, c)) << "n " << n << ", threads " << threads;
+    }
+  }
+}
+
 // Property: a solver that set up one matrix and then another (a rebuild,
 // as every few steps of a run) solves the second on a team of two bit for
 // bit as a fresh solver on one thread: nothing of the first set-up (its

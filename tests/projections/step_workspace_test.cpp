@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "isph/projections/projection_divergence_free.hpp"
+#include "isph/sph/sph_operators.hpp"
 #include "test_states.hpp"
 
 namespace isph {
@@ -104,6 +105,17 @@ TEST(StepWorkspace, PairFOfAnotherListAreRefused) {
   std::vector<Real> gx(t.s.size()), gy(t.s.size());
   EXPECT_THROW(pressure_gradient_with_walls(t.s, ws.neighbours(), ws.kernel(), t.map, gx, gy, wrong),
                std::logic_error);
+  // The writer refuses an array not of this list's length (it would write past it).
+  std::vector<Real> fx(t.s.size(), 0.0), fy(t.s.size(), 0.0), div(t.s.size()), short_F(wrong.size() - 2);
+  EXPECT_THROW(divergence_difference(t.s, ws.neighbours(), ws.kernel(), fx, fy, div, short_F),
+               std::invalid_argument);
+  // Kept without a fill, or with a search between the fill and the keep: nothing kept.
+  ws.pair_F_kept();
+  EXPECT_TRUE(ws.pair_F().empty());
+  (void)ws.pair_F_to_fill();
+  ws.search_and_density();
+  ws.pair_F_kept();
+  EXPECT_TRUE(ws.pair_F().empty());
 }
 
 // Property: §3.5's doubled pressure gradient at the surface: from the same

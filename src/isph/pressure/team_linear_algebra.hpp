@@ -46,12 +46,52 @@ inline Real row_product(const Matrix& A, const Vector& x, int i) {
   return s;
 }
 
-/// For every row i (rows shared among the team): write(i, (A x)_i).
+/// Rows i and i + 1 of s - A x (Sign = -1) or s + A x (Sign = +1), from the
+/// starting values s0 and s1, each row's entries taken in their order: the
+/// bits of two row_product calls. Two rows at once because one row's sum is a
+/// chain of dependent additions (4 cycles each here), which a second chain
+/// beside it hides: the dam break's K (5.5e3 rows) took 0.7-0.8 of the time
+/// of one row at a time in a loop of products.
+template <int Sign>
+inline void two_row_sums(const Matrix& A, const Vector& x, int i, Real& s0, Real& s1) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const Real* value = A.valuePtr();
+  const int k0 = outer[i], k1 = outer[i + 1], end = outer[i + 2];
+  const int both = std::min(k1 - k0, end - k1);
+  for (int q = 0; q < both; ++q) {
+    if constexpr (Sign > 0) {
+      s0 += value[k0 + q] * x[inner[k0 + q]];
+      s1 += value[k1 + q] * x[inner[k1 + q]];
+    } else {
+      s0 -= value[k0 + q] * x[inner[k0 + q]];
+      s1 -= value[k1 + q] * x[inner[k1 + q]];
+    }
+  }
+  for (int k = k0 + both; k < k1; ++k) {
+    if constexpr (Sign > 0) s0 += value[k] * x[inner[k]]; else s0 -= value[k] * x[inner[k]];
+  }
+  for (int k = k1 + both; k < end; ++k) {
+    if constexpr (Sign > 0) s1 += value[k] * x[inner[k]]; else s1 -= value[k] * x[inner[k]];
+  }
+}
+
+/// For every row i (rows shared among the team, two by two): write(i, (A x)_i).
 template <class Write>
 inline void for_each_row_product(const Matrix& A, const Vector& x, Write&& write) {
   const auto n = static_cast<int>(A.rows());
+  const int pairs = n / 2;
 #pragma omp for schedule(static) nowait
-  for (int i = 0; i < n; ++i) write(i, row_product(A, x, i));
+  for (int p = 0; p < pairs; ++p) {
+    Real s0 = 0, s1 = 0;
+    two_row_sums<+1>(A, x, 2 * p, s0, s1);
+    write(2 * p, s0);
+    write(2 * p + 1, s1);
+  }
+  if (n % 2 == 1) {
+#pragma omp single nowait
+    write(n - 1, row_product(A, x, n - 1));
+  }
   isph::barrier();
 }
 
@@ -68,11 +108,21 @@ inline void residual(const Matrix& A, const Vector& x, const Vector& b, Vector& 
   const int* inner = A.innerIndexPtr();
   const Real* value = A.valuePtr();
   const auto n = static_cast<int>(A.rows());
+  const int pairs = n / 2;
 #pragma omp for schedule(static) nowait
-  for (int i = 0; i < n; ++i) {
-    Real s = b[i];
-    for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
-    r[i] = s;
+  for (int p = 0; p < pairs; ++p) {
+    Real s0 = b[2 * p], s1 = b[2 * p + 1];
+    two_row_sums<-1>(A, x, 2 * p, s0, s1);
+    r[2 * p] = s0;
+    r[2 * p + 1] = s1;
+  }
+  if (n % 2 == 1) {
+#pragma omp single nowait
+    {
+      Real s = b[n - 1];
+      for (int k = outer[n - 1]; k < outer[n]; ++k) s -= value[k] * x[inner[k]];
+      r[n - 1] = s;
+    }
   }
   isph::barrier();
 }
@@ -239,7 +289,14 @@ inline Real dot(DotScratch& scratch, int& turn, const Vector& a, const Vector& b
 inline Real multiply_and_dot(DotScratch& scratch, int& turn, const Matrix& A, const Vector& x, Vector& y,
                              const Vector& c) {
   return scratch.reduce(A.rows(), turn, [&](Eigen::Index first, Eigen::Index last) {
-    for (auto i = static_cast<int>(first); i < static_cast<int>(last); ++i) y[i] = row_product(A, x, i);
+    auto i = static_cast<int>(first);
+    for (; i + 1 < static_cast<int>(last); i += 2) {
+      Real s0 = 0, s1 = 0;
+      two_row_sums<+1>(A, x, i, s0, s1);
+      y[i] = s0;
+      y[i + 1] = s1;
+    }
+    if (i < static_cast<int>(last)) y[i] = row_product(A, x, i);
     return y.segment(first, last - first).dot(c.segment(first, last - first));
   });
 }

@@ -19,7 +19,7 @@ void resize_all(std::size_t n, V&... v) {
 
 void StepWorkspace::search_and_density() {
   viscous_ready_ = false;  // new neighbours: the viscous term of error_index_and_next_viscous is stale
-  pair_F_ready_ = false;
+  pair_F_state_ = PairFState::dropped;
   auto t0 = Clock::now();
   cells_.build(s_.x, s_.y);
   cells_.find_neighbours(s_.x, s_.y, nl_, first_dummy());
@@ -92,7 +92,7 @@ void StepWorkspace::predict_velocity(Real dt) {
 }
 
 void StepWorkspace::predict_positions(PredictWith which, Real dt) {
-  pair_F_ready_ = false;  // the particles move
+  pair_F_state_ = PairFState::dropped;  // the particles move
   const auto& vx = which == PredictWith::StartVelocity ? vx0_ : s_.vx;
   const auto& vy = which == PredictWith::StartVelocity ? vy0_ : s_.vy;
   for (std::size_t i = 0; i < s_.size(); ++i) {
@@ -104,13 +104,26 @@ void StepWorkspace::predict_positions(PredictWith which, Real dt) {
 // book: end predictor
 
 std::span<Real> StepWorkspace::pair_F_to_fill() {
-  pair_F_ready_ = false;
-  if (nl_.pair_count() * sizeof(Real) > kPairFMaxBytes) {
+  pair_F_state_ = PairFState::dropped;
+  const std::size_t pairs = nl_.pair_count();
+  constexpr std::size_t kMaxPairs = kPairFMaxBytes / sizeof(Real);
+  if (pairs > kMaxPairs) {
     std::vector<Real>().swap(pair_F_);
     return {};
   }
-  pair_F_.resize(nl_.pair_count());
+  // Room for the list to grow a little (a step's motion changes its length
+  // by a few pairs), never past the budget: resize alone could double the
+  // capacity, up to twice the budget.
+  if (pair_F_.capacity() < pairs) pair_F_.reserve(std::min(pairs + pairs / 16, kMaxPairs));
+  pair_F_.resize(pairs);
+  pair_F_state_ = PairFState::being_filled;
   return pair_F_;
+}
+
+void StepWorkspace::pair_F_kept() {
+  // Kept only if filled for this list since the last move or search.
+  const bool filled = pair_F_state_ == PairFState::being_filled && pair_F_.size() == nl_.pair_count();
+  pair_F_state_ = filled ? PairFState::kept : PairFState::dropped;
 }
 
 std::size_t StepWorkspace::flag_free_surface() {
@@ -157,7 +170,7 @@ void StepWorkspace::correct_velocity(Real dt) {
 }
 
 void StepWorkspace::update_positions(Real dt) {
-  pair_F_ready_ = false;  // the particles move
+  pair_F_state_ = PairFState::dropped;  // the particles move
   for (std::size_t i = 0; i < s_.size(); ++i) {
     if (s_.kind[i] != ParticleKind::Fluid) continue;
     s_.x[i] = x0_[i] + 0.5 * (vx0_[i] + s_.vx[i]) * dt;  // Eqs. (15), (23)
@@ -167,7 +180,7 @@ void StepWorkspace::update_positions(Real dt) {
 // book: end corrector
 
 ShiftSummary StepWorkspace::shift_particles(Real dt) {
-  pair_F_ready_ = false;  // the particles move
+  pair_F_state_ = PairFState::dropped;  // the particles move
   const auto t0 = Clock::now();
   const ShiftingParameters& p = params_.shifting;
   resize_all(s_.size(), shift_x_, shift_y_);

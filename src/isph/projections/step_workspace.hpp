@@ -107,12 +107,12 @@ class StepWorkspace {
   /// positions, kept by the pass of the PPE source of Eq. (25) for the PPE
   /// rows and the pressure gradient, which run at the same r* over the same
   /// list and would compute them again (sph_operators.hpp: the same bits).
-  /// Measured: the dam break on one thread 0.880 of its time, the gate of
-  /// Table 1 0.860 (ab_timing.py, 4-5 alternating runs). Empty when not
+  /// Measured: the dam break on one thread 0.860 of its time, the gate of
+  /// Table 1 0.879 (ab_timing.py, 3-5 alternating runs). Empty when not
   /// kept: another projection, a search or a move since, or more pairs than
   /// kPairFMaxBytes holds.
   [[nodiscard]] std::span<const Real> pair_F() const {
-    return pair_F_ready_ ? std::span<const Real>(pair_F_) : std::span<const Real>{};
+    return pair_F_state_ == PairFState::kept ? std::span<const Real>(pair_F_) : std::span<const Real>{};
   }
   /// At most this much memory for pair_F (8 B a pair, about 170 B a
   /// particle): the tank of 1.01e6 particles peaked at 898 B a particle
@@ -122,9 +122,11 @@ class StepWorkspace {
   /// either way; only time and memory differ.
   static constexpr std::size_t kPairFMaxBytes = std::size_t{64} << 20;
   /// The array for the source's pass to fill (one entry per pair), or empty
-  /// over the budget; pair_F_kept() after the pass makes it pair_F().
+  /// over the budget; pair_F_kept() after the pass makes it pair_F(). A move
+  /// or a search between the two, or pair_F_kept() without pair_F_to_fill(),
+  /// keeps nothing.
   std::span<Real> pair_F_to_fill();
-  void pair_F_kept() { pair_F_ready_ = !pair_F_.empty() && pair_F_.size() == nl_.pair_count(); }
+  void pair_F_kept();
   [[nodiscard]] const std::vector<Real>& summation_density() const { return rho_sum_; }
   [[nodiscard]] const PressurePoissonSolver& ppe() const { return ppe_; }
   [[nodiscard]] PressurePoissonSolver& ppe() { return ppe_; }
@@ -163,7 +165,10 @@ class StepWorkspace {
   std::vector<Real> rate_;  // continuity rates of the error index's pass
   bool viscous_ready_ = false;  // ax_, ay_ hold the viscous term of the present state
   std::vector<Real> pair_F_;    // see pair_F()
-  bool pair_F_ready_ = false;   // pair_F_ holds the F_ij of the present positions and list
+  // kept: pair_F_ holds the F_ij of the present positions and list;
+  // being_filled: handed out by pair_F_to_fill for them, not yet kept.
+  enum class PairFState { dropped, being_filled, kept };
+  PairFState pair_F_state_ = PairFState::dropped;
 };
 
 }  // namespace isph

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 
 #include "isph/sph/balanced_rows.hpp"
 
@@ -28,6 +30,10 @@ void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            std::span<const Real> fy, std::span<Real> div_out,
                            std::span<Real> pair_F_out) {
   const bool keep = !pair_F_out.empty();
+  if (keep && pair_F_out.size() != nl.pair_count()) {
+    throw std::invalid_argument("divergence_difference: pair_F_out has " + std::to_string(pair_F_out.size()) +
+                                " entries for a list of " + std::to_string(nl.pair_count()) + " pairs");
+  }
   for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real sum = 0;
     const auto first = static_cast<std::size_t>(nl.offset[i]);
