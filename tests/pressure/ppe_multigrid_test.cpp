@@ -490,6 +490,37 @@ TEST(TeamProducts, TwoRowsAtOnceHaveTheBitsOfOneRowAtATime) {
   }
 }
 
+// Property: rows_of_thread cuts the rows into contiguous ranges, in thread
+// order, covering every row once, each holding 1/T of the weight (entries
+// + 1 a row) to within the weight of one row; more threads than rows give
+// empty ranges.
+TEST(TeamProducts, RowRangesHoldEqualWeights) {
+  std::vector<Eigen::Triplet<Real>> entries;
+  const int n = 1001;
+  for (int i = 0; i < n; ++i) {
+    const int length = i < 700 ? 20 : (i % 3 == 0 ? 0 : 1);  // long rows first, then short and empty ones
+    for (int q = 0; q < length; ++q) entries.emplace_back(i, (i + q) % n, 1.0);
+  }
+  team::Matrix A(n, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  const int* outer = A.outerIndexPtr();
+  const long total = static_cast<long>(A.nonZeros()) + n;
+  for (const int threads : {1, 2, 3, 7}) {
+    int next = 0;
+    for (int t = 0; t < threads; ++t) {
+      const team::RowRange r = team::rows_of_thread(A, t, threads);
+      ASSERT_EQ(r.begin, next) << "threads " << threads << ", t " << t;
+      ASSERT_LE(r.begin, r.end);
+      const long weight = static_cast<long>(outer[r.end] - outer[r.begin]) + (r.end - r.begin);
+      EXPECT_LE(std::abs(weight - total / threads), 21 + 1) << "threads " << threads << ", t " << t;
+      next = r.end;
+    }
+    EXPECT_EQ(next, n);
+  }
+  const team::Matrix tiny = A.topLeftCorner(2, 2);
+  EXPECT_EQ(team::rows_of_thread(tiny, 4, 5).begin, team::rows_of_thread(tiny, 4, 5).end);
+}
+
 // Property: a solver that set up one matrix and then another (a rebuild,
 // as every few steps of a run) solves the second on a team of two bit for
 // bit as a fresh solver on one thread: nothing of the first set-up (its

@@ -86,9 +86,13 @@ TEST(BalancedRows, TheLoopVisitsEveryParticleOnceOnThreeThreads) {
   });
   omp_set_num_threads(saved);
   EXPECT_EQ(std::count(visits.begin(), visits.end(), 1), 5000);
-  EXPECT_TRUE(std::is_sorted(thread_of.begin(), thread_of.end()));  // contiguous ranges, in thread order
-  EXPECT_EQ(thread_of.front(), 0);
-  EXPECT_EQ(thread_of.back(), 2);
+  // Contiguous chunks, each by one thread (which thread takes which is up to
+  // the schedule): the thread changes at most at the 3 kChunksPerThread - 1
+  // inner edges of the chunks.
+  int changes = 0;
+  for (std::size_t i = 1; i < thread_of.size(); ++i) changes += thread_of[i] != thread_of[i - 1] ? 1 : 0;
+  EXPECT_LE(changes, 3 * kChunksPerThread - 1);
+  EXPECT_TRUE(std::all_of(thread_of.begin(), thread_of.end(), [](int t) { return t >= 0 && t < 3; }));
 }
 
 }  // namespace

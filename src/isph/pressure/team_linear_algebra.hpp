@@ -76,22 +76,46 @@ inline void two_row_sums(const Matrix& A, const Vector& x, int i, Real& s0, Real
   }
 }
 
+/// The rows [begin, end) of A that thread t of a team of `threads` takes:
+/// contiguous ranges of equal entries + 1 a row (the rows of K are not of
+/// equal length: a surface particle's identity row has one entry, a wall's
+/// row half as many as the fluid's), cut by bisection on A's row offsets.
+/// Each row is still summed whole by one thread: the same bits at any split.
+struct RowRange {
+  int begin, end;
+};
+inline RowRange rows_of_thread(const Matrix& A, int t, int threads) {
+  const auto n = static_cast<int>(A.rows());
+  if (threads <= 1) return {0, n};
+  const int* outer = A.outerIndexPtr();
+  const long total = static_cast<long>(outer[n]) + n;  // sum over rows of (entries + 1)
+  auto first_row_at = [&](int k) {  // first row i with outer[i] + i >= total k / threads
+    const long target = total * k / threads;
+    int lo = 0, hi = n;
+    while (lo < hi) {
+      const int mid = lo + (hi - lo) / 2;
+      if (static_cast<long>(outer[mid]) + mid < target) lo = mid + 1; else hi = mid;
+    }
+    return lo;
+  };
+  return {first_row_at(t), t + 1 == threads ? n : first_row_at(t + 1)};
+}
+inline RowRange rows_of_this_thread(const Matrix& A) {
+  return rows_of_thread(A, omp_get_thread_num(), omp_get_num_threads());
+}
+
 /// For every row i (rows shared among the team, two by two): write(i, (A x)_i).
 template <class Write>
 inline void for_each_row_product(const Matrix& A, const Vector& x, Write&& write) {
-  const auto n = static_cast<int>(A.rows());
-  const int pairs = n / 2;
-#pragma omp for schedule(static) nowait
-  for (int p = 0; p < pairs; ++p) {
+  const RowRange mine = rows_of_this_thread(A);
+  int i = mine.begin;
+  for (; i + 1 < mine.end; i += 2) {
     Real s0 = 0, s1 = 0;
-    two_row_sums<+1>(A, x, 2 * p, s0, s1);
-    write(2 * p, s0);
-    write(2 * p + 1, s1);
+    two_row_sums<+1>(A, x, i, s0, s1);
+    write(i, s0);
+    write(i + 1, s1);
   }
-  if (n % 2 == 1) {
-#pragma omp single nowait
-    write(n - 1, row_product(A, x, n - 1));
-  }
+  if (i < mine.end) write(i, row_product(A, x, i));
   isph::barrier();
 }
 
@@ -107,22 +131,18 @@ inline void residual(const Matrix& A, const Vector& x, const Vector& b, Vector& 
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const Real* value = A.valuePtr();
-  const auto n = static_cast<int>(A.rows());
-  const int pairs = n / 2;
-#pragma omp for schedule(static) nowait
-  for (int p = 0; p < pairs; ++p) {
-    Real s0 = b[2 * p], s1 = b[2 * p + 1];
-    two_row_sums<-1>(A, x, 2 * p, s0, s1);
-    r[2 * p] = s0;
-    r[2 * p + 1] = s1;
+  const RowRange mine = rows_of_this_thread(A);
+  int i = mine.begin;
+  for (; i + 1 < mine.end; i += 2) {
+    Real s0 = b[i], s1 = b[i + 1];
+    two_row_sums<-1>(A, x, i, s0, s1);
+    r[i] = s0;
+    r[i + 1] = s1;
   }
-  if (n % 2 == 1) {
-#pragma omp single nowait
-    {
-      Real s = b[n - 1];
-      for (int k = outer[n - 1]; k < outer[n]; ++k) s -= value[k] * x[inner[k]];
-      r[n - 1] = s;
-    }
+  if (i < mine.end) {
+    Real s = b[i];
+    for (int k = outer[i]; k < outer[i + 1]; ++k) s -= value[k] * x[inner[k]];
+    r[i] = s;
   }
   isph::barrier();
 }
@@ -225,16 +245,19 @@ inline void multiply_transpose(const Matrix& A, const TransposePlan& plan, const
   isph::barrier();
 }
 
-/// f(first, length) over the blocks of [0, n), shared among the team: the
-/// body is a vector expression on segments, which Eigen vectorises.
+/// f(first, length) over a partition of [0, n) among the team, one range a
+/// thread, of equal length to within 8 entries: the body is an elementwise
+/// vector expression on segments, which Eigen vectorises and whose every
+/// entry has the same bits at any split (no reduction: those go through
+/// DotScratch's fixed blocks). Equal ranges, not the dot product's blocks
+/// of 1024: the dam break's 5502 unknowns are six blocks, the last short,
+/// which two threads could only split 3072 : 2430.
 template <class Body>
 inline void for_blocks(Eigen::Index n, Body&& f) {
-  const auto blocks = static_cast<long>((n + kDotBlock - 1) / kDotBlock);
-#pragma omp for schedule(static) nowait
-  for (long k = 0; k < blocks; ++k) {
-    const Eigen::Index first = k * kDotBlock;
-    f(first, std::min(n, first + kDotBlock) - first);
-  }
+  const Eigen::Index threads = omp_get_num_threads(), t = omp_get_thread_num();
+  auto edge = [&](Eigen::Index k) { return k == threads ? n : std::min(n, (n * k / threads) & ~Eigen::Index{7}); };
+  const Eigen::Index first = edge(t), last = edge(t + 1);
+  if (last > first) f(first, last - first);
   isph::barrier();
 }
 

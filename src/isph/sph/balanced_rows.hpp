@@ -64,14 +64,28 @@ inline std::pair<std::size_t, std::size_t> balanced_rows(const NeighbourList& nl
   return {balanced_row_begin(nl, count, t, threads), balanced_row_begin(nl, count, t + 1, threads)};
 }
 
-/// body(i) for every particle i < count of nl, in one parallel region, each
-/// thread a contiguous range of about equal weight.
+/// Chunks a thread of for_each_particle_balanced's team has to take from.
+inline constexpr int kChunksPerThread = 8;
+
+/// body(i) for every particle i < count of nl, in one parallel region: the
+/// particles cut into kChunksPerThread chunks a thread, contiguous and of
+/// about equal weight, which the threads take in turn as they finish one
+/// (schedule(dynamic)). Not one range a thread: with equal weights the
+/// first thread still took 1.2-1.45 times as long as the second on the dam
+/// break, and every loop waited for it. The same range ran 1.2-1.27 times
+/// as long on thread 0 as on thread 1 (measured by swapping the ranges): we
+/// read it as the caches of the thread that runs the serial code between
+/// the loops, but whatever the cause, taking chunks in turn evens it out.
 template <class Body>
 inline void for_each_particle_balanced(const NeighbourList& nl, std::size_t count, Body&& body) {
 #pragma omp parallel
   {
-    const auto [begin, end] = balanced_rows(nl, count);
-    for (std::size_t i = begin; i < end; ++i) body(i);
+    const int chunks = kChunksPerThread * omp_get_num_threads();
+#pragma omp for schedule(dynamic, 1) nowait
+    for (int k = 0; k < chunks; ++k) {
+      const std::size_t end = balanced_row_begin(nl, count, k + 1, chunks);
+      for (std::size_t i = balanced_row_begin(nl, count, k, chunks); i < end; ++i) body(i);
+    }
   }
 }
 
