@@ -1,5 +1,7 @@
 #include "isph/pressure/poisson_solver.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -53,8 +55,19 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
 #pragma omp parallel
   {
   std::vector<std::pair<int, Real>> buffer;
-#pragma omp for schedule(static)
-  for (int r = 0; r < rows; ++r) {
+  // Chunks of rows of equal slots (neighbours + 1), eight a thread, taken in
+  // turn (as for_each_particle_balanced does: an even split by count left
+  // thread 0 with 1.6 times the worker's time here).
+  const int chunks = 8 * omp_get_num_threads();
+  const auto chunk_begin = [&](int k) {
+    const long target = static_cast<long>(slot_offset_.back()) * k / chunks;
+    return static_cast<int>(std::lower_bound(slot_offset_.begin(), slot_offset_.end() - 1, target) -
+                            slot_offset_.begin());
+  };
+#pragma omp for schedule(dynamic, 1)
+  for (int k = 0; k < chunks; ++k) {
+  const int chunk_end = k + 1 == chunks ? rows : chunk_begin(k + 1);
+  for (int r = chunk_begin(k); r < chunk_end; ++r) {
     const auto ru = static_cast<std::size_t>(r);
     const Index i = particle_of_[ru];
     if (dirichlet_rows && s.free_surface[i]) {  // P_i = 0, decoupled
@@ -134,6 +147,7 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
     }
     row_count_[ru] = merged;
     anchored_[ru] = anchored ? 1 : 0;
+  }
   }
   }
 
