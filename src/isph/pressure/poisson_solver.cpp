@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <sstream>
 
@@ -59,15 +60,15 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
   // turn (as for_each_particle_balanced does: an even split by count left
   // thread 0 with 1.6 times the worker's time here).
   const int chunks = 8 * omp_get_num_threads();
-  const auto chunk_begin = [&](int k) {
-    const long target = static_cast<long>(slot_offset_.back()) * k / chunks;
+  const auto chunk_begin = [&](int chunk) {
+    const std::int64_t target = static_cast<std::int64_t>(slot_offset_.back()) * chunk / chunks;
     return static_cast<int>(std::lower_bound(slot_offset_.begin(), slot_offset_.end() - 1, target) -
                             slot_offset_.begin());
   };
 #pragma omp for schedule(dynamic, 1)
-  for (int k = 0; k < chunks; ++k) {
-  const int chunk_end = k + 1 == chunks ? rows : chunk_begin(k + 1);
-  for (int r = chunk_begin(k); r < chunk_end; ++r) {
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+  const int chunk_end = chunk + 1 == chunks ? rows : chunk_begin(chunk + 1);
+  for (int r = chunk_begin(chunk); r < chunk_end; ++r) {
     const auto ru = static_cast<std::size_t>(r);
     const Index i = particle_of_[ru];
     if (dirichlet_rows && s.free_surface[i]) {  // P_i = 0, decoupled

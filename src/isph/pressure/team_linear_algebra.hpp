@@ -23,6 +23,7 @@ row by row, hence exact per row already).
 
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "isph/sph/team_barrier.hpp"
@@ -88,13 +89,13 @@ inline RowRange rows_of_thread(const Matrix& A, int t, int threads) {
   const auto n = static_cast<int>(A.rows());
   if (threads <= 1) return {0, n};
   const int* outer = A.outerIndexPtr();
-  const long total = static_cast<long>(outer[n]) + n;  // sum over rows of (entries + 1)
+  const std::int64_t total = static_cast<std::int64_t>(outer[n]) + n;  // sum over rows of (entries + 1)
   auto first_row_at = [&](int k) {  // first row i with outer[i] + i >= total k / threads
-    const long target = total * k / threads;
+    const std::int64_t target = total * k / threads;
     int lo = 0, hi = n;
     while (lo < hi) {
       const int mid = lo + (hi - lo) / 2;
-      if (static_cast<long>(outer[mid]) + mid < target) lo = mid + 1; else hi = mid;
+      if (static_cast<std::int64_t>(outer[mid]) + mid < target) lo = mid + 1; else hi = mid;
     }
     return lo;
   };
