@@ -512,6 +512,8 @@ TEST(TeamProducts, RowRangesHoldEqualWeights) {
       ASSERT_EQ(r.begin, next) << "threads " << threads << ", t " << t;
       ASSERT_LE(r.begin, r.end);
       const long weight = static_cast<long>(outer[r.end] - outer[r.begin]) + (r.end - r.begin);
+      // each of the range's two cuts lies less than one row (at most 20 + 1)
+      // past its target, and the targets round down by less than 1
       EXPECT_LE(std::abs(weight - total / threads), 21 + 1) << "threads " << threads << ", t " << t;
       next = r.end;
     }

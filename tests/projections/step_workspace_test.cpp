@@ -108,7 +108,7 @@ TEST(StepWorkspace, PairFOfAnotherListAreRefused) {
   // The writer refuses an array not of this list's length (it would write past it).
   std::vector<Real> fx(t.s.size(), 0.0), fy(t.s.size(), 0.0), div(t.s.size()), short_F(wrong.size() - 2);
   EXPECT_THROW(divergence_difference(t.s, ws.neighbours(), ws.kernel(), fx, fy, div, short_F),
-               std::invalid_argument);
+               std::logic_error);
   // Kept without a fill, or with a search between the fill and the keep: nothing kept.
   ws.pair_F_kept();
   EXPECT_TRUE(ws.pair_F().empty());

@@ -59,7 +59,7 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
   // Chunks of rows of equal slots (neighbours + 1), eight a thread, taken in
   // turn (as for_each_particle_balanced does: an even split by count left
   // thread 0 with 1.6 times the worker's time here).
-  const int chunks = 8 * omp_get_num_threads();
+  const int chunks = kChunksPerThread * omp_get_num_threads();
   const auto chunk_begin = [&](int chunk) {
     const std::int64_t target = static_cast<std::int64_t>(slot_offset_.back()) * chunk / chunks;
     return static_cast<int>(std::lower_bound(slot_offset_.begin(), slot_offset_.end() - 1, target) -

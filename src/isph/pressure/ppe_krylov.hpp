@@ -83,7 +83,7 @@ class JacobiPreconditioner {
   }
   /// Every thread of the team calls it.
   void apply(const team::Vector& r, team::Vector& z) const {
-    team::for_blocks(r.size(), [&](Eigen::Index i, Eigen::Index m) {
+    team::for_ranges(r.size(), [&](Eigen::Index i, Eigen::Index m) {
       z.segment(i, m) = inv_diag_.segment(i, m).cwiseProduct(r.segment(i, m));
     });
   }
@@ -194,7 +194,7 @@ KrylovReport bicgstab(const team::Matrix& K, const team::Vector& b, team::Vector
       // book: bicgstab_iteration
       const Real beta = (rho_new / rho) * (alpha / omega);
       rho = rho_new;
-      team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {
+      team::for_ranges(n, [&](Eigen::Index i, Eigen::Index m) {
         p.segment(i, m) = r.segment(i, m) + beta * (p.segment(i, m) - omega * v.segment(i, m));
       });
       M.apply(p, y);
@@ -324,7 +324,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
     Real beta = std::sqrt(team::dot(scratch, turn, v0, v0));
     while (beta > target && k < max_iterations && bn2 > 0) {
       const Real inv_beta = 1.0 / beta;
-      team::for_blocks(n, [&](Eigen::Index i, Eigen::Index len) { v0.segment(i, len) *= inv_beta; });
+      team::for_ranges(n, [&](Eigen::Index i, Eigen::Index len) { v0.segment(i, len) *= inv_beta; });
       ls.start(beta);
       std::size_t j = 0;
       // book: gmres_arnoldi
@@ -354,7 +354,7 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
         ls.h(j + 1, j) = hn;
         if (hn > 0) {
           const Real inv = 1.0 / hn;
-          team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
+          team::for_ranges(n, [&](Eigen::Index a, Eigen::Index len) {
             work.v[j + 1].segment(a, len) = inv * work.w.segment(a, len);
           });
         }
@@ -368,12 +368,12 @@ KrylovReport gmres(const team::Matrix& K, const team::Vector& b, team::Vector& x
       ls.solve(j);
       if (j > 0) {
         const std::vector<Real>& y = ls.y;
-        team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) {
+        team::for_ranges(n, [&](Eigen::Index a, Eigen::Index len) {
           work.w.segment(a, len) = y[0] * work.v[0].segment(a, len);
           for (std::size_t c = 1; c < j; ++c) work.w.segment(a, len) += y[c] * work.v[c].segment(a, len);
         });
         M.apply(work.w, work.z);
-        team::for_blocks(n, [&](Eigen::Index a, Eigen::Index len) { x.segment(a, len) += work.z.segment(a, len); });
+        team::for_ranges(n, [&](Eigen::Index a, Eigen::Index len) { x.segment(a, len) += work.z.segment(a, len); });
       }
       team::residual(K, x, b, v0);  // the true residual starts the next cycle
       beta = std::sqrt(team::dot(scratch, turn, v0, v0));

@@ -455,7 +455,7 @@ void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) co
     return;
   }
   const Real w = params_.jacobi_weight;
-  team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {  // pre-smoothing from 0
+  team::for_ranges(n, [&](Eigen::Index i, Eigen::Index m) {  // pre-smoothing from 0
     x.segment(i, m) = w * L.inv_diag.segment(i, m).cwiseProduct(b.segment(i, m));
   });
   team::residual(A, x, b, L.r);
@@ -464,7 +464,7 @@ void SmoothedAggregationAmg::cycle(std::size_t l, const Vector& b, Vector& x) co
   cycle(l + 1, C.b, C.x);
   team::multiply_add(L.P, C.x, x);  // prolong and correct
   team::residual(A, x, b, L.r);
-  team::for_blocks(n, [&](Eigen::Index i, Eigen::Index m) {  // post-smoothing
+  team::for_ranges(n, [&](Eigen::Index i, Eigen::Index m) {  // post-smoothing
     x.segment(i, m) += w * L.inv_diag.segment(i, m).cwiseProduct(L.r.segment(i, m));
   });
 }

@@ -24,6 +24,7 @@ row by row, hence exact per row already).
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cstdint>
+#include <ranges>
 #include <vector>
 
 #include "isph/sph/team_barrier.hpp"
@@ -92,12 +93,10 @@ inline RowRange rows_of_thread(const Matrix& A, int t, int threads) {
   const std::int64_t total = static_cast<std::int64_t>(outer[n]) + n;  // sum over rows of (entries + 1)
   auto first_row_at = [&](int k) {  // first row i with outer[i] + i >= total k / threads
     const std::int64_t target = total * k / threads;
-    int lo = 0, hi = n;
-    while (lo < hi) {
-      const int mid = lo + (hi - lo) / 2;
-      if (static_cast<std::int64_t>(outer[mid]) + mid < target) lo = mid + 1; else hi = mid;
-    }
-    return lo;
+    const auto rows = std::views::iota(0, n);
+    return static_cast<int>(std::ranges::partition_point(rows, [&](int i) {
+                              return static_cast<std::int64_t>(outer[i]) + i < target;
+                            }) - rows.begin());
   };
   return {first_row_at(t), t + 1 == threads ? n : first_row_at(t + 1)};
 }
@@ -254,7 +253,7 @@ inline void multiply_transpose(const Matrix& A, const TransposePlan& plan, const
 /// of 1024: the dam break's 5502 unknowns are six blocks, the last short,
 /// which two threads could only split 3072 : 2430.
 template <class Body>
-inline void for_blocks(Eigen::Index n, Body&& f) {
+inline void for_ranges(Eigen::Index n, Body&& f) {
   const Eigen::Index threads = omp_get_num_threads(), t = omp_get_thread_num();
   auto edge = [&](Eigen::Index k) { return k == threads ? n : std::min(n, (n * k / threads) & ~Eigen::Index{7}); };
   const Eigen::Index first = edge(t), last = edge(t + 1);

@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <cstddef>
-#include <stdexcept>
-#include <string>
 
 #include "isph/sph/balanced_rows.hpp"
 
@@ -29,11 +27,8 @@ void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            const CubicSplineKernel2D& kernel, std::span<const Real> fx,
                            std::span<const Real> fy, std::span<Real> div_out,
                            std::span<Real> pair_F_out) {
+  check_pair_F(pair_F_out, nl, "divergence_difference");  // it would write past a shorter one
   const bool keep = !pair_F_out.empty();
-  if (keep && pair_F_out.size() != nl.pair_count()) {
-    throw std::invalid_argument("divergence_difference: pair_F_out has " + std::to_string(pair_F_out.size()) +
-                                " entries for a list of " + std::to_string(nl.pair_count()) + " pairs");
-  }
   for_each_particle_balanced(nl, s.size(), [&](std::size_t i) {
     Real sum = 0;
     const auto first = static_cast<std::size_t>(nl.offset[i]);
