@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
+#include <vector>
 
 #include "isph/boundaries/geometry.hpp"
 #include "isph/pressure/ppe_krylov.hpp"
@@ -367,6 +368,46 @@ TEST(Multigrid, TruncatedProlongationKeepsItsLargeEntriesAndRowSumsSec4) {
   team::Vector x = team::Vector::Zero(t.K.rows());
   const KrylovReport k = bicgstab(t.K, t.b, x, cut, 1e-8, 5000);
   EXPECT_TRUE(k.converged);
+}
+
+// Regression: an aggregate whose column of P the truncation empties. Node 0
+// is coupled to node 1 too weakly to be strong (|k_01| = 1 below
+// 0.08 sqrt(3 * 60) = 1.07), so pass 1 gives it an aggregate of its own;
+// nodes 1 and 2 make the other. Gershgorin's bound is 4/3 (rows 0 and 1),
+// so omega = 1 and node 0's own entry of P, 1 - omega k_00 / k_00, is 0,
+// dropped; row 1's entry for node 0's aggregate, omega / 60, is below 0.1
+// times that row's largest (19/60), dropped too. Column 0 of P is then
+// empty and the coarse operator's row 0 with it: the dam break with the
+// relaxed density term met this on a coarse level at step 205 and stopped
+// with "a non-positive diagonal entry". The set-up must drop the column and
+// solve with what is left.
+TEST(Multigrid, AnAggregateTheTruncationEmptiesIsDroppedSec4) {
+  team::Matrix K(3, 3);
+  const std::vector<Eigen::Triplet<Real>> entries{{0, 0, 3.0},   {0, 1, -1.0},  {1, 0, -1.0},
+                                                  {1, 1, 60.0},  {1, 2, -19.0}, {2, 1, -19.0},
+                                                  {2, 2, 60.0}};
+  K.setFromTriplets(entries.begin(), entries.end());
+  SmoothedAggregationAmg::Parameters params;
+  params.coarse_size = 1;  // coarsen even three rows
+  SmoothedAggregationAmg amg(params);
+  ASSERT_NO_THROW(amg.setup(K));
+  const SmoothedAggregationAmg::Hierarchy h = amg.hierarchy();
+  ASSERT_EQ(h.prolongations.size(), 1u);
+  const team::Matrix& P = h.prolongations[0];
+  ASSERT_EQ(P.cols(), 1) << "the emptied aggregate is still a column";
+  // What is left is the column of the aggregate {1, 2}: every row has it.
+  for (Eigen::Index i = 0; i < 3; ++i) EXPECT_GT(P.coeff(i, 0), 0.0) << "row " << i;
+  const team::Matrix expected = team::Matrix(team::Matrix(P.transpose()) * K) * P;
+  ASSERT_EQ(h.coarse_operators[0].rows(), 1);
+  EXPECT_NEAR(h.coarse_operators[0].coeff(0, 0), expected.coeff(0, 0), 1e-14 * expected.coeff(0, 0));
+  // K is symmetric positive definite (its leading minors 3, 179, 9657), so a
+  // Krylov solve with the two-level cycle must converge: to 1e-12, where
+  // three unknowns leave no room for round-off to stall it.
+  const team::Vector b = team::Vector::Ones(3);
+  team::Vector x = team::Vector::Zero(3);
+  const KrylovReport k = bicgstab(K, b, x, amg, 1e-12, 100);
+  EXPECT_TRUE(k.converged);
+  EXPECT_LE((K * x - b).norm(), 1e-11 * b.norm());
 }
 
 // Property: the coarse operator of a set-up is the Galerkin product P^T K P

@@ -210,10 +210,39 @@ Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
                           });
 }
 
+// Step 3's truncation can empty a column of P: an aggregate of one node
+// whose own entry, 1 - omega k_ii / k_ii, is below the floor of its row
+// while no neighbour's row keeps it either. On the coarse levels, where
+// omega comes near 1, that happens: the dam break with the relaxed density
+// term (E-13) met it at step 205, a singleton of a 76-row level whose own
+// entry was -0.0073 beside 0.115. An empty column is a coarse unknown that
+// nothing restricts to or prolongs from, so its row of P^T K P is empty and
+// the coarse operator singular. It is dropped, the columns after it
+// renumbered: the coarse space is the one P spans. Where no column is
+// empty (every set-up that did not fail before) P is left as it is, bit for
+// bit. Returns the number of columns left.
+int drop_empty_columns(Matrix& P) {
+  std::vector<int> renumbered(static_cast<std::size_t>(P.cols()), 0);
+  for (Eigen::Index k = 0; k < P.nonZeros(); ++k) renumbered[static_cast<std::size_t>(P.innerIndexPtr()[k])] = 1;
+  int kept = 0;
+  for (int& c : renumbered) c = c != 0 ? kept++ : -1;
+  if (kept == static_cast<int>(P.cols())) return kept;
+  int* inner = P.innerIndexPtr();
+  // The map is increasing, so every row stays sorted.
+  for (Eigen::Index k = 0; k < P.nonZeros(); ++k) inner[k] = renumbered[static_cast<std::size_t>(inner[k])];
+  Matrix compact = P.leftCols(kept);  // the columns past `kept` are empty now
+  P = std::move(compact);
+  return kept;
+}
+
 Eigen::VectorXd inverse_diagonal(const Matrix& K) {
   Eigen::VectorXd d = K.diagonal();
   for (Eigen::Index i = 0; i < d.size(); ++i) {
-    if (!(d[i] > 0.0)) throw std::invalid_argument("SmoothedAggregationAmg: a non-positive diagonal entry");
+    if (!(d[i] > 0.0)) {
+      throw std::invalid_argument("SmoothedAggregationAmg: a non-positive diagonal entry, " + std::to_string(d[i]) +
+                                  ", in row " + std::to_string(i) + " of " + std::to_string(d.size()) + " (" +
+                                  std::to_string(K.row(i).nonZeros()) + " entries)");
+    }
     d[i] = 1.0 / d[i];
   }
   return d;
@@ -338,6 +367,7 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       // book: prolongation_step
       const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
       fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega, params_.truncation);
+      coarse = drop_empty_columns(fine.P);
       // book: end prolongation_step
       times_.prolongation += seconds_since(t0);
     }
