@@ -53,6 +53,7 @@ std::vector<Target> all_targets() {
   for (auto& x : flow_targets()) t.push_back(std::move(x));
   for (auto& x : equivalence_targets()) t.push_back(std::move(x));
   for (auto& x : performance_targets()) t.push_back(std::move(x));
+  for (auto& x : dam_break_density_targets()) t.push_back(std::move(x));
   for (auto& x : stability_targets()) t.push_back(std::move(x));
   for (auto& x : speed_accuracy_targets()) t.push_back(std::move(x));
   return t;

@@ -152,6 +152,7 @@ struct Target {
 [[nodiscard]] std::vector<Target> flow_targets();        ///< Figs. 4-10, Tables 1-2
 [[nodiscard]] std::vector<Target> equivalence_targets();  ///< the claim of §5
 [[nodiscard]] std::vector<Target> performance_targets();  ///< speed: dam break, scaling, PPE tolerance (not in the paper)
+[[nodiscard]] std::vector<Target> dam_break_density_targets();  ///< the dam break's E_d in both forms, by method (not in the paper)
 [[nodiscard]] std::vector<Target> stability_targets();    ///< where the methods fail: the stability maps (not in the paper)
 [[nodiscard]] std::vector<Target> speed_accuracy_targets();  ///< cost against error on the gate, against the physical VOF
 
