@@ -8,7 +8,7 @@ names = "df df_relaxed df_xu di_eq20 di_eq19 di_eq19_xu"
 f = dir.'/history.csv'
 do for [fmt in "png svg"] {
   eval(fmt eq "png" ? png("dam_break_density") : svg("dam_break_density"))
-  set multiplot layout 1,2 title 'dam break (Koshizuka & Oka, dx = 0.02 m): interior E_d of Eq. (24), one thread'
+  set multiplot layout 1,2 title 'dam break (Koshizuka and Oka, dx = 0.02 m): interior E_d of Eq. (24), one thread'
   set xlabel 't [s]'
   set key top left
   set ylabel 'E_d, continuity density (Eq. 20) [%]'
