@@ -17,6 +17,8 @@ after, from the files; neither decides anything.
 */
 #pragma once
 
+#include <omp.h>
+
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -141,6 +143,19 @@ struct Context {
 
  private:
   std::map<std::string, Run> runs_;
+};
+
+/// Sets the OpenMP threads for the lifetime of the object, then restores
+/// them (also when a run throws).
+class Threads {
+ public:
+  explicit Threads(int n) : previous_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~Threads() { omp_set_num_threads(previous_); }
+  Threads(const Threads&) = delete;
+  Threads& operator=(const Threads&) = delete;
+
+ private:
+  int previous_;
 };
 
 /// A target: its id (as in the manifest) and the function that makes it.

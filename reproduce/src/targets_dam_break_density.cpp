@@ -29,8 +29,6 @@ suite, so it shows how far the methods disagree, not which is right.
 OUT/dam_break_density/methods.csv (one row a method), history.csv (E_d in
 both forms against time, for the figure). Quick mode: dx = 0.05 m.
 */
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -68,8 +66,7 @@ const std::vector<Method>& methods() {
 
 void dam_break_density(Context& ctx) {
   const fs::path dir = ctx.target_dir("dam_break_density");
-  const int previous_threads = omp_get_max_threads();
-  omp_set_num_threads(1);
+  const Threads one_thread(1);
   const double load_start = load_average_1min();
   std::ostringstream remark, summary;
   std::vector<std::vector<double>> rows, history;
@@ -78,7 +75,10 @@ void dam_break_density(Context& ctx) {
     std::vector<std::string> sets;
     if (ctx.quick) sets.emplace_back("numerics.dx=0.05");
     sets.insert(sets.end(), m.sets.begin(), m.sets.end());
-    const Run& r = ctx.run(std::string("dam_break_density_") + m.name, "ko_dam_break.json", sets);
+    // The defaults are the run of target `performance` (the same scene, the
+    // same settings, one thread): taken from it when it ran in this process.
+    const std::string run_name = m.sets.empty() ? "performance_ko_amg" : std::string("dam_break_density_") + m.name;
+    const Run& r = ctx.run(run_name, "ko_dam_break.json", sets);
     const Table s = read_csv(r.dir / "steps.csv");
     const bool completed = r.outcome.status == RunOutcome::Status::Completed && s.rows() > 0;
     double continuity_max = 0, summation_max = 0, iterations = 0;
@@ -109,7 +109,6 @@ void dam_break_density(Context& ctx) {
             << fixed(wall, 2) << " s";
     ++code;
   }
-  omp_set_num_threads(previous_threads);
   const double load_end = load_average_1min();
   std::ostringstream names;
   for (std::size_t k = 0; k < methods().size(); ++k) names << (k ? ", " : "") << k << " " << methods()[k].name;
@@ -124,7 +123,7 @@ void dam_break_density(Context& ctx) {
   remark << "The largest interior |E_d| of Eq. (24), continuity density and summation density, and the wall time "
             "on one thread"
          << (ctx.quick ? " (quick: dx = 0.05 m)" : "") << ": " << summary.str()
-         << ". The target of issue 11 is 0.1 % in both forms (DFSPH's density error, 1.9 s). " << ctx.machine
+         << ". Issue 11's target: 0.1 % in both forms (DFSPH runs this dam break in 1.9 s on one core of this machine kind). " << ctx.machine
          << "; 1-minute load average " << fixed(load_start, 2) << " at the start and " << fixed(load_end, 2)
          << " at the end.";
   ctx.book->remark("dam_break_density", remark.str());

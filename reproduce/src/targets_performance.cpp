@@ -95,18 +95,6 @@ std::string tolerance_tag(double tol) {
   return s;
 }
 
-// Sets the OpenMP threads for the lifetime of the object, then restores them.
-class Threads {
- public:
-  explicit Threads(int n) : previous_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(previous_); }
-  Threads(const Threads&) = delete;
-  Threads& operator=(const Threads&) = delete;
-
- private:
-  int previous_;
-};
-
 // Keeps one core busy while it lives, as another user's process on a shared
 // machine would: a thread of its own (not of OpenMP's team) doing arithmetic
 // without a pause until it is stopped.

@@ -400,14 +400,19 @@ TEST(Multigrid, AnAggregateTheTruncationEmptiesIsDroppedSec4) {
   const team::Matrix expected = team::Matrix(team::Matrix(P.transpose()) * K) * P;
   ASSERT_EQ(h.coarse_operators[0].rows(), 1);
   EXPECT_NEAR(h.coarse_operators[0].coeff(0, 0), expected.coeff(0, 0), 1e-14 * expected.coeff(0, 0));
-  // K is symmetric positive definite (its leading minors 3, 179, 9657), so a
-  // Krylov solve with the two-level cycle must converge: to 1e-12, where
-  // three unknowns leave no room for round-off to stall it.
+  // The cycle is a fixed non-singular map (K's leading minors are 3, 179,
+  // 9657), so GMRES with it, not restarted before 3 iterations, reaches the
+  // solution of 3 unknowns in at most 3 iterations in exact arithmetic; 10
+  // leave room for round-off. The answer is K's own (a dense LU): a
+  // relative residual of 1e-13 bounds the relative error by the condition
+  // number (about 27 here: eigenvalues 2.98 to 79) times 1e-13, so 5e-12.
   const team::Vector b = team::Vector::Ones(3);
   team::Vector x = team::Vector::Zero(3);
-  const KrylovReport k = bicgstab(K, b, x, amg, 1e-12, 100);
+  GmresWorkspace work;
+  const KrylovReport k = gmres(K, b, x, amg, 1e-13, 10, 5, work);
   EXPECT_TRUE(k.converged);
-  EXPECT_LE((K * x - b).norm(), 1e-11 * b.norm());
+  const team::Vector exact = Eigen::MatrixXd(K).lu().solve(b);
+  EXPECT_LE((x - exact).norm(), 5e-12 * exact.norm());
 }
 
 // Property: the coarse operator of a set-up is the Galerkin product P^T K P

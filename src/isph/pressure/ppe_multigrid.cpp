@@ -212,10 +212,11 @@ Matrix smoothed_prolongation(const Matrix& K, const Eigen::VectorXd& inv_diag,
 
 // Step 3's truncation can empty a column of P: an aggregate of one node
 // whose own entry, 1 - omega k_ii / k_ii, is below the floor of its row
-// while no neighbour's row keeps it either. On the coarse levels, where
-// omega comes near 1, that happens: the dam break with the relaxed density
-// term (E-13) met it at step 205, a singleton of a 76-row level whose own
-// entry was -0.0073 beside 0.115. An empty column is a coarse unknown that
+// while no neighbour's row keeps it either. Its own entry is small when
+// omega is near 1, i.e. Gershgorin's bound near 4/3, on any level: the dam
+// break with the relaxed density term (E-13) met it at step 205, a
+// singleton of a 76-row coarse level (omega 1.007) whose own entry was
+// -0.0073 beside 0.115. An empty column is a coarse unknown that
 // nothing restricts to or prolongs from, so its row of P^T K P is empty and
 // the coarse operator singular. It is dropped, the columns after it
 // renumbered: the coarse space is the one P spans. Where no column is
@@ -367,7 +368,12 @@ void SmoothedAggregationAmg::setup(const Matrix& K) {
       // book: prolongation_step
       const Real omega = 4.0 / (3.0 * jacobi_spectral_bound(A, fine.inv_diag));
       fine.P = smoothed_prolongation(A, fine.inv_diag, agg, coarse, omega, params_.truncation);
-      coarse = drop_empty_columns(fine.P);
+      if (drop_empty_columns(fine.P) == 0) {
+        // Every row keeps its largest entry for truncation <= 1, so only a K
+        // with NaN entries (every comparison false) or truncation > 1 gets here.
+        throw std::invalid_argument("SmoothedAggregationAmg: the truncation emptied every column of P (level " +
+                                    std::to_string(l) + ", " + std::to_string(n) + " rows)");
+      }
       // book: end prolongation_step
       times_.prolongation += seconds_since(t0);
     }

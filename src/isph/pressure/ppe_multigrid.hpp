@@ -41,9 +41,9 @@ step as the particles move, so the hierarchy is built from K alone
    12.6 and the PPE solve 0.80 of the time (0.05 and 0.15 did less well
    at 1e5). Classical AMG truncates its interpolation the same way (hypre's
    BoomerAMG by default, to 4 or 5 entries a row). An aggregate whose
-   every entry the truncation drops (a singleton on a coarse level, where
-   omega comes near 1) is dropped with its column: it would leave the
-   coarse operator an empty row.
+   every entry the truncation drops (a singleton whose own entry 1 - omega
+   is small, omega near 1; met on a coarse level of the dam break) is
+   dropped with its column: it would leave the coarse operator an empty row.
 4. *Coarse operator.* Galerkin, K_c = P^T K P, and the same again on K_c until
    at most `coarse_size` unknowns are left, which a dense LU solves.
 
