@@ -415,6 +415,47 @@ TEST(Multigrid, AnAggregateTheTruncationEmptiesIsDroppedSec4) {
   EXPECT_LE((x - exact).norm(), 5e-12 * exact.norm());
 }
 
+// The same case in the middle of the numbering, beside aggregates of two
+// nodes: {0, 1} and {3, 4} are strongly coupled pairs (|k_01| = 19 >= 0.08 *
+// 60), node 2 is coupled to 1 and 3 too weakly to join them (0.5 below
+// 0.08 sqrt(3 * 60) = 1.07) and makes the aggregate of its own in the
+// middle. Row 2 sets Gershgorin's bound, (3 + 0.5 + 0.5) / 3 = 4/3, above
+// the pairs' rows (79.5/60), so again omega = 1 and node 2's own entry is
+// 0; rows 1 and 3 give its aggregate omega 0.5/60, below a tenth of their
+// 19/60. Column 1 empties; column 2 must become column 1, and every row
+// keep its entries: row 2 has 1/6 in both columns (0.5/3 each, nothing
+// dropped from them, so nothing rescaled).
+TEST(Multigrid, AMiddleAggregateTheTruncationEmptiesIsDroppedAndTheRestRenumberedSec4) {
+  team::Matrix K(5, 5);
+  const std::vector<Eigen::Triplet<Real>> entries{
+      {0, 0, 60.0}, {0, 1, -19.0}, {1, 0, -19.0}, {1, 1, 60.0}, {1, 2, -0.5},  {2, 1, -0.5}, {2, 2, 3.0},
+      {2, 3, -0.5}, {3, 2, -0.5},  {3, 3, 60.0},  {3, 4, -19.0}, {4, 3, -19.0}, {4, 4, 60.0}};
+  K.setFromTriplets(entries.begin(), entries.end());
+  SmoothedAggregationAmg::Parameters params;
+  params.coarse_size = 1;
+  SmoothedAggregationAmg amg(params);
+  ASSERT_NO_THROW(amg.setup(K));
+  const SmoothedAggregationAmg::Hierarchy h = amg.hierarchy();
+  ASSERT_EQ(h.prolongations.size(), 1u);
+  const team::Matrix& P = h.prolongations[0];
+  ASSERT_EQ(P.cols(), 2) << "the emptied middle aggregate is still a column";
+  // The columns of each row after the renumbering: {0, 1} -> 0, {3, 4} -> 1.
+  const std::vector<std::vector<int>> columns{{0}, {0}, {0, 1}, {1}, {1}};
+  for (int i = 0; i < 5; ++i) {
+    std::vector<int> got;
+    for (team::Matrix::InnerIterator it(P, i); it; ++it) got.push_back(static_cast<int>(it.col()));
+    EXPECT_EQ(got, columns[static_cast<std::size_t>(i)]) << "row " << i;
+  }
+  // 0.5/3 computed as omega (1/3) 0.5 in double: a few ulps of 1/6.
+  EXPECT_NEAR(P.coeff(2, 0), 1.0 / 6.0, 1e-15);
+  EXPECT_NEAR(P.coeff(2, 1), 1.0 / 6.0, 1e-15);
+  const team::Matrix expected = team::Matrix(team::Matrix(P.transpose()) * K) * P;
+  const team::Matrix& Kc = h.coarse_operators[0];
+  ASSERT_EQ(Kc.rows(), 2);
+  const Real scale = expected.coeffs().cwiseAbs().maxCoeff();
+  EXPECT_LE(team::Matrix(Kc - expected).coeffs().cwiseAbs().maxCoeff(), 1e-14 * scale);
+}
+
 // Property: the coarse operator of a set-up is the Galerkin product P^T K P
 // of step 4, formed here by Eigen's own sparse products: the same pattern
 // and the same values but for round-off. The fused product sums each entry
