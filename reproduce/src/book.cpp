@@ -379,6 +379,12 @@ std::string fixed(double v, int digits) {
   return b;
 }
 
+std::string three_digits(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
 double load_average_1min() {
   std::ifstream in("/proc/loadavg");
   double l = NAN;

@@ -173,6 +173,8 @@ struct Target {
 
 /// v with `digits` digits after the point ("%.*f").
 [[nodiscard]] std::string fixed(double v, int digits);
+/// v to three significant digits ("%.3g").
+[[nodiscard]] std::string three_digits(double v);
 /// The 1-minute load average (/proc/loadavg; NaN where there is none): written
 /// beside every timing, which is comparable only on a quiet machine.
 [[nodiscard]] double load_average_1min();

@@ -31,19 +31,12 @@ both forms against time, for the figure). Quick mode: dx = 0.05 m.
 */
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include "reproduce.hpp"
 
 namespace isph::reproduce {
 namespace {
-
-std::string three_digits(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
 
 struct Method {
   const char* name;

@@ -79,12 +79,6 @@ constexpr double kDfsphSeconds = 1.9;         // SPlisHSPlasH, DFSPH
 constexpr double kDualSphysicsSeconds = 31.7;  // DualSPHysics, WCSPH
 constexpr double kBaselineSeconds = 11.2;     // this suite before the multigrid preconditioner
 
-std::string general(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-
 std::string tolerance_tag(double tol) {
   char b[16];
   std::snprintf(b, sizeof b, "%.0e", tol);  // 1e-02
@@ -335,7 +329,7 @@ void tolerance_study(Context& ctx, const fs::path& dir) {
       remark << (k ? "; " : " ") << tolerance_tag(row[0]) << ": " << fixed(row[5], 2) << " s, " << fixed(row[4], 1)
              << " it"
              << (std::isnan(row[1]) ? " (the reference)"
-                                    : ", " + general(row[1]) + " m, discharge " + general(row[2]));
+                                    : ", " + three_digits(row[1]) + " m, discharge " + three_digits(row[2]));
     }
     remark << ".";
     ctx.book->remark("performance", remark.str());

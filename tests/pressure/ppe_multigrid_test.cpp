@@ -370,6 +370,20 @@ TEST(Multigrid, TruncatedProlongationKeepsItsLargeEntriesAndRowSumsSec4) {
   EXPECT_TRUE(k.converged);
 }
 
+// A small matrix written out entry by entry, for the hand-derived cases below.
+team::Matrix hand_built(int n, const std::vector<Eigen::Triplet<Real>>& entries) {
+  team::Matrix K(n, n);
+  K.setFromTriplets(entries.begin(), entries.end());
+  return K;
+}
+// The defaults, but coarsened down to one row (they stop at 64): a matrix
+// of a few rows then gets a coarse level at all.
+SmoothedAggregationAmg::Parameters coarsening_to_one_row() {
+  SmoothedAggregationAmg::Parameters p;
+  p.coarse_size = 1;
+  return p;
+}
+
 // Regression: an aggregate whose column of P the truncation empties. Node 0
 // is coupled to node 1 too weakly to be strong (|k_01| = 1 below
 // 0.08 sqrt(3 * 60) = 1.07), so pass 1 gives it an aggregate of its own;
@@ -382,14 +396,9 @@ TEST(Multigrid, TruncatedProlongationKeepsItsLargeEntriesAndRowSumsSec4) {
 // with "a non-positive diagonal entry". The set-up must drop the column and
 // solve with what is left.
 TEST(Multigrid, AnAggregateTheTruncationEmptiesIsDroppedSec4) {
-  team::Matrix K(3, 3);
-  const std::vector<Eigen::Triplet<Real>> entries{{0, 0, 3.0},   {0, 1, -1.0},  {1, 0, -1.0},
-                                                  {1, 1, 60.0},  {1, 2, -19.0}, {2, 1, -19.0},
-                                                  {2, 2, 60.0}};
-  K.setFromTriplets(entries.begin(), entries.end());
-  SmoothedAggregationAmg::Parameters params;
-  params.coarse_size = 1;  // coarsen even three rows
-  SmoothedAggregationAmg amg(params);
+  const team::Matrix K = hand_built(3, {{0, 0, 3.0}, {0, 1, -1.0}, {1, 0, -1.0}, {1, 1, 60.0}, {1, 2, -19.0},
+                                        {2, 1, -19.0}, {2, 2, 60.0}});
+  SmoothedAggregationAmg amg(coarsening_to_one_row());
   ASSERT_NO_THROW(amg.setup(K));
   const SmoothedAggregationAmg::Hierarchy h = amg.hierarchy();
   ASSERT_EQ(h.prolongations.size(), 1u);
@@ -426,14 +435,11 @@ TEST(Multigrid, AnAggregateTheTruncationEmptiesIsDroppedSec4) {
 // keep its entries: row 2 has 1/6 in both columns (0.5/3 each, nothing
 // dropped from them, so nothing rescaled).
 TEST(Multigrid, AMiddleAggregateTheTruncationEmptiesIsDroppedAndTheRestRenumberedSec4) {
-  team::Matrix K(5, 5);
-  const std::vector<Eigen::Triplet<Real>> entries{
-      {0, 0, 60.0}, {0, 1, -19.0}, {1, 0, -19.0}, {1, 1, 60.0}, {1, 2, -0.5},  {2, 1, -0.5}, {2, 2, 3.0},
-      {2, 3, -0.5}, {3, 2, -0.5},  {3, 3, 60.0},  {3, 4, -19.0}, {4, 3, -19.0}, {4, 4, 60.0}};
-  K.setFromTriplets(entries.begin(), entries.end());
-  SmoothedAggregationAmg::Parameters params;
-  params.coarse_size = 1;
-  SmoothedAggregationAmg amg(params);
+  const team::Matrix K =
+      hand_built(5, {{0, 0, 60.0}, {0, 1, -19.0}, {1, 0, -19.0}, {1, 1, 60.0}, {1, 2, -0.5}, {2, 1, -0.5},
+                     {2, 2, 3.0}, {2, 3, -0.5}, {3, 2, -0.5}, {3, 3, 60.0}, {3, 4, -19.0}, {4, 3, -19.0},
+                     {4, 4, 60.0}});
+  SmoothedAggregationAmg amg(coarsening_to_one_row());
   ASSERT_NO_THROW(amg.setup(K));
   const SmoothedAggregationAmg::Hierarchy h = amg.hierarchy();
   ASSERT_EQ(h.prolongations.size(), 1u);
@@ -452,6 +458,8 @@ TEST(Multigrid, AMiddleAggregateTheTruncationEmptiesIsDroppedAndTheRestRenumbere
   const team::Matrix expected = team::Matrix(team::Matrix(P.transpose()) * K) * P;
   const team::Matrix& Kc = h.coarse_operators[0];
   ASSERT_EQ(Kc.rows(), 2);
+  // Eigen sums each entry of P^T K P in another order than the set-up's
+  // fused product: a few ulps of the largest, of terms of one sign or two.
   const Real scale = expected.coeffs().cwiseAbs().maxCoeff();
   EXPECT_LE(team::Matrix(Kc - expected).coeffs().cwiseAbs().maxCoeff(), 1e-14 * scale);
 }
