@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "isph/pressure/ppe_source.hpp"
 #include "isph/projections/projection_divergence_free.hpp"
 #include "isph/sph/sph_operators.hpp"
 #include "test_states.hpp"
@@ -41,53 +42,66 @@ TEST(StepWorkspace, PredictedVelocityAtRestIsGravityEq10Eq11) {
   EXPECT_EQ(fluid, 280U);
 }
 
-// Property: the F_ij the PPE source of Eq. (25) keeps (pair_F) are those
-// of the pairs at these positions, bit for bit, and the PPE matrix and the
-// corrected velocities built from them are those built without them, bit
-// for bit (the same function of the same r_ij); a search or a move drops
-// them. The second workspace drops them by searching again after the
-// source: the same positions, so the same list and densities.
+// Property: the F_ij the density pass of a search keeps (pair_F) are those
+// of the pairs at these positions, bit for bit; the summation density of
+// that pass, the PPE source of Eq. (25), the PPE matrix, the pressure
+// gradient and the viscous term and continuity rate built from them are
+// those built without them, bit for bit (the same function of the same
+// r_ij); a move drops them and a search keeps them anew.
 TEST(StepWorkspace, KeptPairFGiveTheBitsOfComputedOnes) {
-  TankState a(4, 0.05), b(4, 0.05);
-  StepWorkspace wa(a.params, a.s, a.map), wb(b.params, b.s, b.map);
-  for (StepWorkspace* w : {&wa, &wb}) {
-    w->search_and_density();
-    w->save_start_of_step();  // r_t for update_positions below
-    w->flag_free_surface();
-    EXPECT_TRUE(w->pair_F().empty());
-    DivergenceFreeProjection::build_source(*w, kDt);
-  }
+  TankState a(4, 0.05);
+  StepWorkspace wa(a.params, a.s, a.map);
+  wa.search_and_density();
+  wa.save_start_of_step();  // r_t for update_positions below
+  wa.flag_free_surface();
   const NeighbourList& nl = wa.neighbours();
-  ASSERT_EQ(wa.pair_F().size(), nl.pair_count());
+  const std::span<const Real> F = wa.pair_F();
+  ASSERT_EQ(F.size(), nl.pair_count());
   for (std::size_t i = 0; i < a.s.size(); ++i) {
     for (auto k = static_cast<std::size_t>(nl.offset[i]); k < static_cast<std::size_t>(nl.offset[i + 1]); ++k) {
       const auto j = static_cast<std::size_t>(nl.index[k]);
       const Real dx = a.s.x[i] - a.s.x[j], dy = a.s.y[i] - a.s.y[j];
-      ASSERT_EQ(wa.pair_F()[k], wa.kernel().dWdr_over_r(std::sqrt(dx * dx + dy * dy))) << "pair " << k;
+      ASSERT_EQ(F[k], wa.kernel().dWdr_over_r(std::sqrt(dx * dx + dy * dy))) << "pair " << k;
     }
   }
-  wb.search_and_density();
-  wb.flag_free_surface();
-  EXPECT_TRUE(wb.pair_F().empty());
-  (void)wa.solve_pressure();
-  (void)wb.solve_pressure();
+  const std::size_t n = a.s.size();
+  std::vector<Real> rho(n);
+  density_summation(a.s, nl, wa.kernel(), rho);  // without keeping
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(rho[i], wa.summation_density()[i]) << "particle " << i;
+  std::vector<Real> kept(n), computed(n), kept_y(n), computed_y(n), rate_kept(n), rate_computed(n);
+  ppe_source_velocity_divergence(a.s, nl, wa.kernel(), a.s.vx, a.s.vy, kDt, kept, F);
+  ppe_source_velocity_divergence(a.s, nl, wa.kernel(), a.s.vx, a.s.vy, kDt, computed);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(kept[i], computed[i]) << "source, particle " << i;
+  viscous_acceleration_and_continuity_rate(a.s, nl, wa.kernel(), a.params.fluid.mu, a.params.eta(), kept, kept_y,
+                                           true, rate_kept, F);
+  viscous_acceleration_and_continuity_rate(a.s, nl, wa.kernel(), a.params.fluid.mu, a.params.eta(), computed,
+                                           computed_y, true, rate_computed);
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(kept[i], computed[i]) << "viscous x, particle " << i;
+    ASSERT_EQ(kept_y[i], computed_y[i]) << "viscous y, particle " << i;
+    ASSERT_EQ(rate_kept[i], rate_computed[i]) << "rate, particle " << i;
+  }
+  DivergenceFreeProjection::build_source(wa, kDt);
+  (void)wa.solve_pressure();  // the matrix with the kept F
+  PressurePoissonSolver ppe;
+  ppe.assemble(a.s, nl, wa.kernel(), a.params.eta(), a.map, a.params.ppe, a.params.dx);  // computed
   const auto& A = wa.ppe().matrix();
-  const auto& B = wb.ppe().matrix();
+  const auto& B = ppe.matrix();
   ASSERT_EQ(A.nonZeros(), B.nonZeros());
   for (Eigen::Index k = 0; k < A.nonZeros(); ++k) ASSERT_EQ(A.valuePtr()[k], B.valuePtr()[k]) << "entry " << k;
-  wa.correct_velocity(kDt);
-  wb.correct_velocity(kDt);
-  for (std::size_t i = 0; i < a.s.size(); ++i) {
-    ASSERT_EQ(a.s.p[i], b.s.p[i]) << "particle " << i;
-    ASSERT_EQ(a.s.vx[i], b.s.vx[i]) << "particle " << i;
-    ASSERT_EQ(a.s.vy[i], b.s.vy[i]) << "particle " << i;
+  pressure_gradient_with_walls(a.s, nl, wa.kernel(), a.map, kept, kept_y, F);
+  pressure_gradient_with_walls(a.s, nl, wa.kernel(), a.map, computed, computed_y);
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(kept[i], computed[i]) << "grad P x, particle " << i;
+    ASSERT_EQ(kept_y[i], computed_y[i]) << "grad P y, particle " << i;
   }
+  wa.correct_velocity(kDt);
   EXPECT_FALSE(wa.pair_F().empty());
   wa.update_positions(kDt);
   EXPECT_TRUE(wa.pair_F().empty());
-  DivergenceFreeProjection::build_source(wa, kDt);  // kept again, then a search drops them
-  EXPECT_FALSE(wa.pair_F().empty());
-  wa.search_and_density();
+  wa.search_and_density();  // kept again at the new positions
+  EXPECT_EQ(wa.pair_F().size(), wa.neighbours().pair_count());
+  wa.predict_positions(StepWorkspace::PredictWith::StartVelocity, kDt);
   EXPECT_TRUE(wa.pair_F().empty());
 }
 
@@ -105,17 +119,14 @@ TEST(StepWorkspace, PairFOfAnotherListAreRefused) {
   std::vector<Real> gx(t.s.size()), gy(t.s.size());
   EXPECT_THROW(pressure_gradient_with_walls(t.s, ws.neighbours(), ws.kernel(), t.map, gx, gy, wrong),
                std::logic_error);
-  // The writer refuses an array not of this list's length (it would write past it).
-  std::vector<Real> fx(t.s.size(), 0.0), fy(t.s.size(), 0.0), div(t.s.size()), short_F(wrong.size() - 2);
-  EXPECT_THROW(divergence_difference(t.s, ws.neighbours(), ws.kernel(), fx, fy, div, short_F),
+  std::vector<Real> fx(t.s.size(), 0.0), fy(t.s.size(), 0.0), div(t.s.size()), rate(t.s.size());
+  EXPECT_THROW(divergence_difference(t.s, ws.neighbours(), ws.kernel(), fx, fy, div, wrong), std::logic_error);
+  EXPECT_THROW(viscous_acceleration_and_continuity_rate(t.s, ws.neighbours(), ws.kernel(), t.params.fluid.mu,
+                                                        t.params.eta(), fx, fy, true, rate, wrong),
                std::logic_error);
-  // Kept without a fill, or with a search between the fill and the keep: nothing kept.
-  ws.pair_F_kept();
-  EXPECT_TRUE(ws.pair_F().empty());
-  (void)ws.pair_F_to_fill();
-  ws.search_and_density();
-  ws.pair_F_kept();
-  EXPECT_TRUE(ws.pair_F().empty());
+  // The writer refuses an array not of this list's length (it would write past it).
+  std::vector<Real> rho(t.s.size()), short_F(wrong.size() - 2);
+  EXPECT_THROW(density_summation(t.s, ws.neighbours(), ws.kernel(), rho, short_F), std::logic_error);
 }
 
 // Property: §3.5's doubled pressure gradient at the surface: from the same

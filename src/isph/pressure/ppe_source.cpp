@@ -11,8 +11,8 @@ namespace isph {
 void ppe_source_velocity_divergence(const ParticleSet& s, const NeighbourList& nl,
                                     const CubicSplineKernel2D& kernel, std::span<const Real> vx,
                                     std::span<const Real> vy, Real dt, std::span<Real> b,
-                                    std::span<Real> pair_F_out) {
-  divergence_difference(s, nl, kernel, vx, vy, b, pair_F_out);  // Eq. (3)
+                                    std::span<const Real> pair_F) {
+  divergence_difference(s, nl, kernel, vx, vy, b, pair_F);  // Eq. (3)
   for (auto& v : b) v /= dt;                         // Eq. (25)
 }
 // book: end velocity_divergence

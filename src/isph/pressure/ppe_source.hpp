@@ -90,11 +90,11 @@ inline constexpr NameTable<DensityCorrection, 2> kDensityCorrections{
 inline constexpr Real kRelaxedDensityGain = 2.0 / 3.0;
 
 /// Eq. (12) with Eq. (25): b_i = div V*_i / dt, divergence by Eq. (3) with s.rho.
-/// With `pair_F_out`, the pairs' F_ij are kept (divergence_difference).
+/// With `pair_F`, the pairs' F_ij are read, not computed (divergence_difference).
 void ppe_source_velocity_divergence(const ParticleSet& s, const NeighbourList& nl,
                                     const CubicSplineKernel2D& kernel, std::span<const Real> vx,
                                     std::span<const Real> vy, Real dt, std::span<Real> b,
-                                    std::span<Real> pair_F_out = {});
+                                    std::span<const Real> pair_F = {});
 
 /// Eq. (20) = Eq. (26): b_i = (1/(rho0 dt)) sum_j m_j (V*_j - V*_i) . grad_i W_ij.
 void ppe_source_density_invariant_aas2008(const ParticleSet& s, const NeighbourList& nl,

@@ -9,9 +9,8 @@ void DivergenceFreeProjection::build_source(StepWorkspace& ws, Real dt) {
   ws.timed(&PhaseTimings::ppe_assembly, [&] {
     auto& s = ws.particles();
     ws.source().resize(s.size());
-    // Eq. (25), keeping each pair's F_ij for the PPE rows and the pressure gradient at this r*
-    ppe_source_velocity_divergence(s, ws.neighbours(), ws.kernel(), s.vx, s.vy, dt, ws.source(), ws.pair_F_to_fill());
-    ws.pair_F_kept();
+    // Eq. (25), with each pair's F_ij kept by the density pass at this r*
+    ppe_source_velocity_divergence(s, ws.neighbours(), ws.kernel(), s.vx, s.vy, dt, ws.source(), ws.pair_F());
     if (ws.parameters().density_correction == DensityCorrection::Relaxed) {
       add_density_error_source(ws, dt, kRelaxedDensityGain, ws.source());  // + (2/3) Eq. (19), E-13
     }

@@ -27,7 +27,8 @@ void StepWorkspace::search_and_density() {
   t0 = Clock::now();
   // book: density_at_predicted
   rho_sum_.resize(s_.size());
-  density_summation(s_, nl_, kernel_, rho_sum_);  // Eq. (2)
+  density_summation(s_, nl_, kernel_, rho_sum_, pair_F_to_fill());  // Eq. (2), and the pairs' F_ij
+  pair_F_kept();
   if (params_.scheme == Scheme::WeaklyCompressible) {
     // The fluid density is the continuity equation's (scheme_weakly_compressible.hpp).
     for (std::size_t i = 0; i < s_.size(); ++i) {
@@ -204,7 +205,7 @@ DensityErrorIndex StepWorkspace::error_index_and_next_viscous(Real dt) {
   const auto t0 = Clock::now();
   resize_all(s_.size(), ax_, ay_, rate_);
   viscous_acceleration_and_continuity_rate(s_, nl_, kernel_, params_.fluid.mu, params_.eta(), ax_, ay_,
-                                           !params_.no_slip, rate_);  // Eqs. (6), (20)
+                                           !params_.no_slip, rate_, pair_F());  // Eqs. (6), (20)
   viscous_ready_ = true;
   timings.update += since(t0);
   return density_error_index_from_rates(s_, rate_, rho_sum_, params_.fluid.rho0, dt);

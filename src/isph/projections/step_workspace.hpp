@@ -104,13 +104,20 @@ class StepWorkspace {
   [[nodiscard]] const CubicSplineKernel2D& kernel() const { return kernel_; }
 
   /// F_ij = (dW/dr)/r of every pair of neighbours() at the present
-  /// positions, kept by the pass of the PPE source of Eq. (25) for the PPE
-  /// rows and the pressure gradient, which run at the same r* over the same
-  /// list and would compute them again (sph_operators.hpp: the same bits).
-  /// Measured: the dam break on one thread 0.860 of its time, the gate of
-  /// Table 1 0.879 (ab_timing.py, 3-5 alternating runs). Empty when not
-  /// kept: another projection, a search or a move since, or more pairs than
-  /// kPairFMaxBytes holds.
+  /// positions, kept by the density pass of each search (density_summation,
+  /// which evaluates W_ij and F_ij from the pair's one square root and one
+  /// branch of the kernel) for the passes that follow at the same positions
+  /// over the same list and would compute them again: the PPE source of
+  /// Eq. (25), the PPE rows, the pressure gradient, and the viscous term and
+  /// continuity rate of the error index (sph_operators.hpp: the same bits).
+  /// Measured, kept for the rows and the gradient (by the source's pass
+  /// then): the dam break on one thread 0.860 of its time, the gate of
+  /// Table 1 0.879 (ab_timing.py, 3-5 alternating runs). Kept by the
+  /// density pass instead, for the source and the error index as well:
+  /// 0.921 of that (the dam break, 4 runs), 0.927 (the gate at 2e4
+  /// particles), 0.944 (the tank at rest at 3.7e4), 3 runs each, one thread,
+  /// the same bits. Empty when not kept: a move since the search, or more
+  /// pairs than kPairFMaxBytes holds.
   [[nodiscard]] std::span<const Real> pair_F() const {
     return pair_F_state_ == PairFState::kept ? std::span<const Real>(pair_F_) : std::span<const Real>{};
   }
@@ -121,12 +128,6 @@ class StepWorkspace {
   /// pairs' F are computed in each pass instead. The bits are the same
   /// either way; only time and memory differ.
   static constexpr std::size_t kPairFMaxBytes = std::size_t{64} << 20;
-  /// The array for the source's pass to fill (one entry per pair), or empty
-  /// over the budget; pair_F_kept() after the pass makes it pair_F(). A move
-  /// or a search between the two, or pair_F_kept() without pair_F_to_fill(),
-  /// keeps nothing.
-  std::span<Real> pair_F_to_fill();
-  void pair_F_kept();
   [[nodiscard]] const std::vector<Real>& summation_density() const { return rho_sum_; }
   [[nodiscard]] const PressurePoissonSolver& ppe() const { return ppe_; }
   [[nodiscard]] PressurePoissonSolver& ppe() { return ppe_; }
@@ -149,6 +150,10 @@ class StepWorkspace {
   using Clock = std::chrono::steady_clock;
   /// Particles [first_dummy(), N) are dummies: they need no neighbour list.
   [[nodiscard]] std::size_t first_dummy() const;
+  /// The array for the density pass to fill (one entry per pair), or empty
+  /// over the budget; pair_F_kept() after the pass makes it pair_F().
+  std::span<Real> pair_F_to_fill();
+  void pair_F_kept();
   static double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
   }

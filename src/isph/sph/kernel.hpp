@@ -91,6 +91,23 @@ class CubicSplineKernel2D {
   /// it to avoid a square root per pair where only r^2 is known.
   [[nodiscard]] Real dWdr_over_r(Real r) const { return r > 0.0 ? dWdr(r) / r : 0.0; }
 
+  /// W(r), and F = dWdr_over_r(r) into `F`, from one q and one branch: the
+  /// bits of the two calls (the same expressions, in the same order).
+  [[nodiscard]] Real W_and_F(Real r, Real& F) const {
+    const Real q = r * inv_h_;
+    if (q < 1.0) {
+      F = r > 0.0 ? sigma_ * inv_h_ * (-3.0 * q + 2.25 * q * q) / r : 0.0;
+      return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    }
+    if (q < 2.0) {
+      const Real t = 2.0 - q;
+      F = -0.75 * sigma_ * inv_h_ * t * t / r;
+      return 0.25 * sigma_ * t * t * t;
+    }
+    F = 0.0;
+    return 0.0;
+  }
+
  private:
   Real h_;
   Real inv_h_;

@@ -59,20 +59,23 @@ namespace isph {
 }
 
 /// Eq. (2): rho_i = sum_j m_j W_ij over the neighbours and i itself.
-void density_summation(const ParticleSet& s, const NeighbourList& nl,
-                       const CubicSplineKernel2D& kernel, std::span<Real> rho_out);
-
-/// Eq. (3): difference-form divergence of (fx, fy), using s.rho and s.m.
 /// With `pair_F_out` (one entry per pair of nl, in nl's order) it also keeps
 /// F_ij = (dW/dr)/r of every pair, grad_i W_ij = F_ij r_ij, for the passes
-/// that follow at the same positions (pair_F below).
+/// that follow at the same positions (pair_F below): W and F share the
+/// pair's square root and the kernel's branch (CubicSplineKernel2D::W_and_F).
+void density_summation(const ParticleSet& s, const NeighbourList& nl,
+                       const CubicSplineKernel2D& kernel, std::span<Real> rho_out,
+                       std::span<Real> pair_F_out = {});
+
+/// Eq. (3): difference-form divergence of (fx, fy), using s.rho and s.m,
+/// with the pairs' F_ij read from `pair_F` where it is given (pair_F below).
 void divergence_difference(const ParticleSet& s, const NeighbourList& nl,
                            const CubicSplineKernel2D& kernel, std::span<const Real> fx,
                            std::span<const Real> fy, std::span<Real> div_out,
-                           std::span<Real> pair_F_out = {});
+                           std::span<const Real> pair_F = {});
 
 /// The F_ij a pass reads instead of computing (`pair_F`: empty, or one per
-/// pair of nl, kept by divergence_difference at these very positions):
+/// pair of nl, kept by density_summation at these very positions):
 /// the same function of the same r_ij, so the same bits.
 /// Throws std::logic_error naming `where` if pair_F is neither empty nor
 /// one entry per pair of nl (F_ij of another list would be read as this one's).
@@ -113,7 +116,7 @@ void continuity_rate(const ParticleSet& s, const NeighbourList& nl, const CubicS
 void viscous_acceleration_and_continuity_rate(const ParticleSet& s, const NeighbourList& nl,
                                               const CubicSplineKernel2D& kernel, Real mu, Real eta,
                                               std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only,
-                                              std::span<Real> rate_out);
+                                              std::span<Real> rate_out, std::span<const Real> pair_F = {});
 
 /// (1/rho) grad P in the symmetric form (see the header), where particle i
 /// reads the pressure of neighbour j as p_seen(i, j) (a dummy's depends on
