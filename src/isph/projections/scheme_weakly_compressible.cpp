@@ -205,7 +205,9 @@ void evaluate_rates(StepWorkspace& ws) {
   e.drho.assign(N, 0.0);
   // Eq. (6) and the repulsive force of the ISPH, unchanged; the repulsion's
   // cap (r0 - r) / dt^2 with the scene's cap dt (dt is not known yet at t).
-  viscous_acceleration(s, nl, kernel, p.fluid.mu, p.eta(), s.vx, s.vy, e.ax, e.ay, !p.no_slip);
+  // The pairs' F_ij as the search's density pass kept them (the same bits).
+  const std::span<const Real> pair_F = ws.pair_F();
+  viscous_acceleration(s, nl, kernel, p.fluid.mu, p.eta(), s.vx, s.vy, e.ax, e.ay, !p.no_slip, pair_F);
   if (p.repulsion.from == RepulsionFrom::WallLines) {
     add_wall_line_repulsion(s, map, p.repulsion, p.dx, p.time.dt_max, e.ax, e.ay);
   } else {
@@ -229,10 +231,13 @@ void evaluate_rates(StepWorkspace& ws) {
     const Real pi_over_rho2 = s.p[i] / (rhoi * rhoi);
     Real ax = 0, ay = 0, drho = 0;
     // book: wcsph_pair
-    for (const Index j : nl.of(i)) {
+    const auto first = static_cast<std::size_t>(nl.offset[i]);
+    const std::span<const Index> list = nl.of(i);
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      const Index j = list[q];
       const Real dx = xi - s.x[j], dy = yi - s.y[j];
       const Real r2 = dx * dx + dy * dy;
-      const Real F = kernel.dWdr_over_r(std::sqrt(r2));  // grad_i W_ij = F r_ij
+      const Real F = pair_F_or_computed(pair_F, first + q, kernel, r2);  // grad_i W_ij = F r_ij
       const Real vdotr = (vxi - s.vx[j]) * dx + (vyi - s.vy[j]) * dy;
       drho += s.m[j] * F * vdotr;  // continuity
       Real pj;

@@ -124,8 +124,9 @@ void viscous_and_rate_pass(const ParticleSet& s, const NeighbourList& nl, const 
 void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
                           const CubicSplineKernel2D& kernel, Real mu, Real eta,
                           std::span<const Real> vx, std::span<const Real> vy,
-                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only) {
-  viscous_and_rate_pass<true, false>(s, nl, kernel, mu, eta, vx, vy, ax_out, ay_out, fluid_only, {}, {});
+                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only,
+                          std::span<const Real> pair_F) {
+  viscous_and_rate_pass<true, false>(s, nl, kernel, mu, eta, vx, vy, ax_out, ay_out, fluid_only, {}, pair_F);
 }
 
 void continuity_rate(const ParticleSet& s, const NeighbourList& nl, const CubicSplineKernel2D& kernel,

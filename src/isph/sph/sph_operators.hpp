@@ -95,11 +95,13 @@ void divergence_symmetric(const ParticleSet& s, const NeighbourList& nl,
                           std::span<const Real> fy, std::span<Real> div_out);
 
 /// Eq. (6): (mu/rho) lap V of the velocity (vx, vy), constant viscosity mu.
-/// With `fluid_only`, wall and dummy neighbours are left out (free-slip walls).
+/// With `fluid_only`, wall and dummy neighbours are left out (free-slip walls);
+/// with `pair_F`, the pairs' F_ij are read, not computed (pair_F below).
 void viscous_acceleration(const ParticleSet& s, const NeighbourList& nl,
                           const CubicSplineKernel2D& kernel, Real mu, Real eta,
                           std::span<const Real> vx, std::span<const Real> vy,
-                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only = false);
+                          std::span<Real> ax_out, std::span<Real> ay_out, bool fluid_only = false,
+                          std::span<const Real> pair_F = {});
 
 /// The continuity rate of every particle, rate_i = sum_j m_j (V_i - V_j) .
 /// grad_i W_ij with V = (s.vx, s.vy): Eq. (20)'s right-hand side, which E_d
