@@ -133,9 +133,11 @@ StepReport Simulation::advance_one_step() {
   StepReport r;
   r.step = steps_ + 1;
   r.vmax = max_fluid_speed(s_);
+  // Reset before the time step: WCSPH's evaluates the rates at t (timed
+  // as update), which the phases would otherwise leave out of the step.
+  ws_.timings = {};
   r.dt = projection_->time_step(ws_, r);  // Eq. (§3.6a), or the explicit limits of WCSPH
   r.courant = courant_number(r.dt, params_.dx, r.vmax);
-  ws_.timings = {};
   try {
     projection_->advance(ws_, r.dt, r);
   } catch (const std::exception& e) {
