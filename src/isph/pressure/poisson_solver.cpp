@@ -124,7 +124,12 @@ void PressurePoissonSolver::fill_rows(const ParticleSet& s, const NeighbourList&
     }
     row[count++] = {r, -diag};  // -A: positive diagonal
     // Sort by column (insertion sort: about 20 entries) and merge duplicates
-    // (a wall and its own dummies land in the same column).
+    // (a wall and its own dummies land in the same column). Two stable sorts
+    // of the same bits were measured and not kept (the dam break, one
+    // thread, 4 alternating runs, 2026-12-18): 8-byte keys, the column above
+    // the entry's place, moving half the bytes: the run 0.995 of the time
+    // (assembly 0.97); each entry's rank counted without a branch: 1.000
+    // (assembly 1.04).
     for (int k = 1; k < count; ++k) {
       const auto e = row[k];
       int m = k - 1;
