@@ -14,6 +14,10 @@ Real volume(const ParticleSet& s, Index j) { return s.m[j] / s.rho[j]; }
 
 // Signed distance of (x, y) from the nearest solid box (negative inside),
 // as add_wall_line_repulsion measures it; +infinity without solids.
+// Measured and not kept (2026-12-18): a test of squared distances first,
+// with hypot only for the particles within a margin of the wall layer (the
+// same bits): the dam break with Eq. (19) and Xu's shifting 0.996 of the
+// time (one thread, 3 alternating runs), though hypot was 2.5 % of its profile.
 Real distance_to_solids(const BoundaryMap& map, Real x, Real y) {
   Real best = std::numeric_limits<Real>::infinity();
   for (const auto& b : map.solids_m) {
