@@ -154,6 +154,10 @@ const std::vector<Key>& keys() {
       {"solver.max_iterations", 2000, "-", Kind::Integer, "iteration limit of the PPE solve", {1, 1e7}},
       {"solver.amg_rebuild_steps", 10, "-", Kind::Integer,
        "amg: reuse the multigrid set-up for at most this many steps (sooner if the iterations grow)", {1, 1e6}},
+      {"solver.amg_rebuild_growth", 2.0, "-", Kind::Number,
+       "amg: set the multigrid up anew once a solve takes more than this many times (and 2 more than) the "
+       "iterations of the solve right after the last set-up (1.5 before 2026-12-18: src/isph/pressure/poisson_solver.cpp)",
+       {1, 1e6}},
       {"solver.amg_truncation", 0.1, "-", Kind::Number,
        "amg: drop the prolongation's entries below this fraction of their row's largest, keeping the row's sum "
        "(0 keeps them all; src/isph/pressure/ppe_multigrid.hpp, step 3)",
@@ -632,6 +636,7 @@ SceneSetup build_setup(const Scene& s) {
   p.ppe.tolerance = s.number("solver.tolerance");
   p.ppe.max_iterations = s.values.at("solver.max_iterations").get<int>();
   p.ppe.amg_rebuild_steps = s.values.at("solver.amg_rebuild_steps").get<int>();
+  p.ppe.amg_rebuild_growth = s.number("solver.amg_rebuild_growth");
   p.ppe.amg_truncation = s.number("solver.amg_truncation");
   p.ppe.unanchored_groups = unanchored_groups_from_name(s.text("solver.unanchored_groups"));
   p.free_surface.criterion = free_surface_criterion_from_name(s.text("method.free_surface"));

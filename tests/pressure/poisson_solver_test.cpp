@@ -216,5 +216,34 @@ TEST(PressurePoisson, PreconditionersAgreeSec4) {
   RecordProperty("iterations_ilut", rb.iterations);
 }
 
+// Property: the rule that sets the multigrid up anew. With the defaults
+// (at most 10 solves, growth 2): a set-up whose first solve took 10
+// iterations serves solves of up to 20 and is stale at 21; one of 1
+// iteration serves up to 3 (the "2 more" floor) and is stale at 4; any is
+// stale at its 10th solve. Growth 1.5, the rule before 2026-12-18 (the
+// bits of its integer 3/2), is stale at 16 after 10 and at 17 after 11.
+TEST(PressurePoisson, MultigridSetUpIsRenewedByItsRuleSec4) {
+  PpeParameters p;
+  EXPECT_EQ(p.amg_rebuild_steps, 10);
+  EXPECT_EQ(p.amg_rebuild_growth, 2.0);
+  EXPECT_FALSE(amg_set_up_is_stale(3, 10, 20, p));
+  EXPECT_TRUE(amg_set_up_is_stale(3, 10, 21, p));
+  EXPECT_FALSE(amg_set_up_is_stale(3, 1, 3, p));
+  EXPECT_TRUE(amg_set_up_is_stale(3, 1, 4, p));
+  EXPECT_FALSE(amg_set_up_is_stale(9, 10, 10, p));
+  EXPECT_TRUE(amg_set_up_is_stale(10, 10, 10, p));
+  p.amg_rebuild_growth = 1.5;
+  EXPECT_FALSE(amg_set_up_is_stale(3, 10, 15, p));
+  EXPECT_TRUE(amg_set_up_is_stale(3, 10, 16, p));
+  EXPECT_FALSE(amg_set_up_is_stale(3, 11, 16, p));
+  EXPECT_TRUE(amg_set_up_is_stale(3, 11, 17, p));
+  for (int fresh = 0; fresh < 200; ++fresh) {  // the integer rule of before, to the iteration
+    for (int last = 0; last < 400; ++last) {
+      ASSERT_EQ(amg_set_up_is_stale(3, fresh, last, p), last > std::max(fresh * 3 / 2, fresh + 2))
+          << fresh << " " << last;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace isph

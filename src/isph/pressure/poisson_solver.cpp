@@ -284,12 +284,12 @@ KrylovReport PressurePoissonSolver::krylov_solve(const Preconditioner& M, const 
 KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params) {
   // The hierarchy of an earlier step preconditions this one while the rows
   // are the same and it still works: rebuilt after `amg_rebuild_steps`
-  // solves, when the solve took more than 1.5 times (and 2 more than) the
-  // iterations right after the last set-up, or when it fails (then the
-  // solve is repeated with a fresh set-up).
+  // solves, when the solve took more than `amg_rebuild_growth` times (and 2
+  // more than) the iterations right after the last set-up, or when it fails
+  // (then the solve is repeated with a fresh set-up).
   const bool same_rows = amg_age_ >= 0 && amg_rows_ == A_.rows();
-  const bool stale = !same_rows || amg_age_ >= params.amg_rebuild_steps ||
-                     amg_last_iterations_ > std::max(amg_fresh_iterations_ * 3 / 2, amg_fresh_iterations_ + 2);
+  const bool stale =
+      !same_rows || amg_set_up_is_stale(amg_age_, amg_fresh_iterations_, amg_last_iterations_, params);
   if (!stale) {
     amg_.refresh_finest(A_);
     ++amg_age_;

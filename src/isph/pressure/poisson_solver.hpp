@@ -49,6 +49,7 @@ matrix invertible):
 */
 #pragma once
 
+#include <algorithm>
 #include <Eigen/Sparse>
 #include <span>
 #include <stdexcept>
@@ -123,6 +124,9 @@ struct PpeParameters {
   /// amg: the multigrid set-up of one step is reused for at most this many
   /// solves (fewer if the iterations grow, poisson_solver.cpp).
   int amg_rebuild_steps = 10;
+  /// amg: ... and set up anew once a solve takes more than this many times
+  /// (and 2 more than) the iterations right after the last set-up.
+  Real amg_rebuild_growth = 2.0;
   /// amg: entries of the prolongation below this fraction of their row's
   /// largest are dropped (ppe_multigrid.hpp, step 3; 0 keeps them all).
   Real amg_truncation = 0.1;
@@ -145,6 +149,15 @@ struct PpeReport {
   /// (unanchored_groups = atmospheric; 0 otherwise).
   std::size_t atmospheric = 0;
 };
+
+/// Whether the multigrid set-up of an earlier solve is to be built anew
+/// before this one: after `amg_rebuild_steps` solves with it (`age`), or
+/// once the last solve took more than `amg_rebuild_growth` times, and 2 more
+/// than, the iterations of the solve right after the set-up (`fresh`).
+[[nodiscard]] inline bool amg_set_up_is_stale(int age, int fresh, int last, const PpeParameters& p) {
+  const auto grown = static_cast<int>(static_cast<Real>(fresh) * p.amg_rebuild_growth);
+  return age >= p.amg_rebuild_steps || last > std::max(grown, fresh + 2);
+}
 
 class PressurePoissonSolver {
  public:

@@ -59,8 +59,8 @@ What it costs and gains is measured, not assumed (REPORT.md, Performance):
 a set-up costs as much as some twenty cycles (on the dam break, about 7 ms
 at 5.5e3 unknowns, two thirds of it the Galerkin products), so it is reused
 over steps while it still works (poisson_solver.cpp: at most
-`solver.amg_rebuild_steps`, sooner when the iterations grow; on the dam
-break about every third step). Rebuilding every step takes 9-10 iterations
+`solver.amg_rebuild_steps`, sooner when the iterations double,
+`solver.amg_rebuild_growth`). Rebuilding every step takes 9-10 iterations
 instead of 12-13 but costs 1.4 times as much in all; so did V(2,2)
 smoothing (9.6 iterations) and a W-cycle (12.0), measured and not taken;
 so did Gauss-Seidel within fixed blocks of 1024 rows (a forward sweep from
