@@ -158,6 +158,10 @@ const std::vector<Key>& keys() {
        "amg: set the multigrid up anew once a solve takes more than this many times (and 2 more than) the "
        "iterations of the solve right after the last set-up (1.5 before 2026-12-18: src/isph/pressure/poisson_solver.cpp)",
        {1, 1e6}},
+      {"solver.amg_smoother_weight", 1.0, "-", Kind::Number,
+       "amg: the weight w of the Jacobi smoother, x += w D^-1 (b - K x), on every level (2/3 before 2026-12-18; "
+       "at most 1, which no mode of a diagonally dominant K grows under: src/isph/pressure/ppe_multigrid.hpp)",
+       {0.05, 1}},
       {"solver.amg_truncation", 0.1, "-", Kind::Number,
        "amg: drop the prolongation's entries below this fraction of their row's largest, keeping the row's sum "
        "(0 keeps them all; src/isph/pressure/ppe_multigrid.hpp, step 3)",
@@ -638,6 +642,7 @@ SceneSetup build_setup(const Scene& s) {
   p.ppe.amg_rebuild_steps = s.values.at("solver.amg_rebuild_steps").get<int>();
   p.ppe.amg_rebuild_growth = s.number("solver.amg_rebuild_growth");
   p.ppe.amg_truncation = s.number("solver.amg_truncation");
+  p.ppe.amg_smoother_weight = s.number("solver.amg_smoother_weight");
   p.ppe.unanchored_groups = unanchored_groups_from_name(s.text("solver.unanchored_groups"));
   p.free_surface.criterion = free_surface_criterion_from_name(s.text("method.free_surface"));
   p.free_surface.beta = s.number("method.beta");

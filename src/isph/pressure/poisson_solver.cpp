@@ -287,6 +287,13 @@ KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params)
   // solves, when the solve took more than `amg_rebuild_growth` times (and 2
   // more than) the iterations right after the last set-up, or when it fails
   // (then the solve is repeated with a fresh set-up).
+  // The scene's multigrid parameters: the truncation is read by the next
+  // set-up, the smoother's weight by every cycle (so a resumed run smooths
+  // as the uninterrupted one).
+  SmoothedAggregationAmg::Parameters amg_params = amg_.parameters();
+  amg_params.truncation = params.amg_truncation;
+  amg_params.jacobi_weight = params.amg_smoother_weight;
+  amg_.set_parameters(amg_params);
   const bool same_rows = amg_age_ >= 0 && amg_rows_ == A_.rows();
   const bool stale =
       !same_rows || amg_set_up_is_stale(amg_age_, amg_fresh_iterations_, amg_last_iterations_, params);
@@ -299,9 +306,6 @@ KrylovReport PressurePoissonSolver::solve_multigrid(const PpeParameters& params)
     if (k.converged) return k;
     x_ = guess_;
   }
-  SmoothedAggregationAmg::Parameters amg_params = amg_.parameters();
-  amg_params.truncation = params.amg_truncation;
-  amg_.set_parameters(amg_params);
   amg_.setup(A_);
   amg_rows_ = A_.rows();
   amg_age_ = 1;

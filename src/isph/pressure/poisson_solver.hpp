@@ -127,6 +127,9 @@ struct PpeParameters {
   /// amg: ... and set up anew once a solve takes more than this many times
   /// (and 2 more than) the iterations right after the last set-up.
   Real amg_rebuild_growth = 2.0;
+  /// amg: the weight of the Jacobi smoother of every level (ppe_multigrid.hpp;
+  /// 2/3 before 2026-12-18).
+  Real amg_smoother_weight = 1.0;
   /// amg: entries of the prolongation below this fraction of their row's
   /// largest are dropped (ppe_multigrid.hpp, step 3; 0 keeps them all).
   Real amg_truncation = 0.1;

@@ -47,11 +47,23 @@ step as the particles move, so the hierarchy is built from K alone
 4. *Coarse operator.* Galerkin, K_c = P^T K P, and the same again on K_c until
    at most `coarse_size` unknowns are left, which a dense LU solves.
 
-One V(1,1)-cycle, with damped Jacobi (2/3) as the smoother on every level, is
+One V(1,1)-cycle, with Jacobi as the smoother on every level, is
 the preconditioner of the Krylov solver (ppe_krylov.hpp: GMRES by default,
 or BiCGSTAB): K is not quite symmetric (0.7 % of its entries, the fluid-wall
 pairs of the dummy rule), so CG does not apply, but the cycle is a fixed
 linear map and both take it as it is.
+The smoother's weight is 1 (`solver.amg_smoother_weight`; 2/3 before
+2026-12-18), chosen by measurement. Gershgorin bounds the spectrum of
+D^{-1} K by [0, 2] for every PPE matrix (weakly diagonally dominant), so
+|1 - w lambda| <= 1 for w <= 1: a weight up to 1 amplifies no mode of any K
+the PPE assembles, and the scene refuses more. The largest eigenvalue
+measured is 1.5-1.6 (60 power iterations, every level of the dam break and
+the gate), not 2. GMRES iterations a step: the dam break 12.3 instead of
+14.7, the run 0.940 of the time; the gate of Table 1 9.3 instead of 11.3,
+0.952 (one thread, alternating runs, ab_timing.py; on the dam break 0.75,
+0.8, 0.85, 0.9, 0.95 gave 0.985, 0.963, 0.959, 0.952, 0.943, and 1.1, past
+the bound, 0.944). Why the optimum sits at 1 rather than at the
+4 / (3 lambda_max) = 0.85 of the textbook is not worked out here.
 Every loop of the cycle is a parallel loop over rows (no Gauss-Seidel, which
 is sequential), so the solve uses every thread.
 
@@ -92,7 +104,7 @@ class SmoothedAggregationAmg {
 
   struct Parameters {
     Real strength = 0.08;       ///< theta of the strength test
-    Real jacobi_weight = 2.0 / 3.0;  ///< damping of the smoother
+    Real jacobi_weight = 1.0;  ///< damping of the smoother (read by every cycle)
     int coarse_size = 64;       ///< at most this many unknowns: dense LU
     int max_levels = 25;
     /// entries of P below this times their row's largest are dropped (0: none)
@@ -103,7 +115,8 @@ class SmoothedAggregationAmg {
   explicit SmoothedAggregationAmg(Parameters p) : params_(p) {}
 
   [[nodiscard]] const Parameters& parameters() const { return params_; }
-  /// For the next setup() (a hierarchy built already is kept as it is).
+  /// For the next setup() (a hierarchy built already is kept as it is);
+  /// jacobi_weight applies from the next apply() on.
   void set_parameters(const Parameters& p) { params_ = p; }
 
   /// Build the hierarchy of K (square, positive diagonal). K is read, not
