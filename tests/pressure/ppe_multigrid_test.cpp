@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
+#include <string>
 #include <vector>
 
 #include "isph/boundaries/geometry.hpp"
@@ -138,6 +139,30 @@ TEST(Multigrid, HierarchyCoarsensWithoutFillSec4) {
   EXPECT_GE(amg.levels(), 3);
   EXPECT_GT(amg.operator_complexity(), 1.0);
   EXPECT_LT(amg.operator_complexity(), 2.0);
+}
+
+// Property: the smoother's weight is read by every cycle, not fixed at the
+// set-up (poisson_solver.cpp sets it before each solve, so that a resumed
+// run, whose hierarchy comes from a checkpoint, smooths with the scene's
+// weight): a weight set after the set-up changes the next cycle, and
+// setting the first one back gives its bits again.
+TEST(Multigrid, SmootherWeightTakesEffectAtTheNextCycle) {
+  const TankPpe t(0.0035);
+  SmoothedAggregationAmg amg;
+  amg.setup(t.K);
+  ASSERT_EQ(amg.parameters().jacobi_weight, 1.0);
+  team::Vector z1(t.K.rows()), z2(t.K.rows()), z3(t.K.rows());
+  amg.apply(t.b, z1);
+  SmoothedAggregationAmg::Parameters p = amg.parameters();
+  p.jacobi_weight = 2.0 / 3.0;
+  amg.set_parameters(p);
+  amg.apply(t.b, z2);
+  EXPECT_GT((z2 - z1).norm(), 1e-3 * z1.norm());  // a different cycle (measured 6.9e-3 of |z1|)
+  RecordProperty("relative_change", std::to_string((z2 - z1).norm() / z1.norm()));
+  p.jacobi_weight = 1.0;
+  amg.set_parameters(p);
+  amg.apply(t.b, z3);
+  for (Eigen::Index i = 0; i < z1.size(); ++i) ASSERT_EQ(z3[i], z1[i]) << "row " << i;
 }
 
 // Property: the solve is the same bit for bit at one and two threads (the

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 namespace isph {
 namespace {
@@ -144,6 +145,29 @@ TEST(CubicSplineKernel, GradientPointsFromITowardsJEq7) {
   const Vec2 g0 = kernel.gradW(0.0, 0.0, 0.0);
   EXPECT_EQ(g0.x, 0.0);
   EXPECT_EQ(g0.y, 0.0);
+}
+
+// Property: W_and_F, the density pass's evaluation of W and F together
+// (StepWorkspace::pair_F), gives the bits of W and of dWdr_over_r called
+// apart, at r = 0, at both branch edges (r = h, 2h and the doubles beside
+// them), beyond the support and at 1e5 random r in [0, 2.2h]: a change to
+// one of the kernel's three copies of its polynomials that misses another
+// fails here.
+TEST(CubicSplineKernel, WAndFHaveTheBitsOfWAndDwdrOverR) {
+  for (const Real h : {1.0, 0.0042}) {
+    const CubicSplineKernel2D kernel(h);
+    std::vector<Real> radii = {0.0, h, 2.0 * h, 3.0 * h, std::nextafter(h, 0.0), std::nextafter(h, 3.0 * h),
+                               std::nextafter(2.0 * h, 0.0), std::nextafter(2.0 * h, 3.0 * h)};
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<Real> r_of(0.0, 2.2 * h);
+    for (int k = 0; k < 100000; ++k) radii.push_back(r_of(rng));
+    for (const Real r : radii) {
+      Real F = -1;
+      const Real W = kernel.W_and_F(r, F);
+      ASSERT_EQ(W, kernel.W(r)) << "h = " << h << ", r = " << r;
+      ASSERT_EQ(F, kernel.dWdr_over_r(r)) << "h = " << h << ", r = " << r;
+    }
+  }
 }
 
 }  // namespace
